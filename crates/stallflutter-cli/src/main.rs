@@ -1,0 +1,471 @@
+//! `stallflutter`: command-line front end of the stallflutter library.
+
+use anyhow::{Context, Result};
+use clap::{Args, Parser, Subcommand};
+use serde_json::json;
+use stallflutter::integrate::Simulation;
+use stallflutter::stability::Flutter;
+use stallflutter::{AeroKind, Case, Model};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(
+    name = "stallflutter",
+    version,
+    about = "Nonlinear aeroelastic analysis of airfoil sections: flutter, LCO and dynamic stall",
+    long_about = "Nonlinear aeroelastic analysis of a pitch-plunge typical section coupled to the \
+                  Beddoes-Leishman dynamic-stall model (dos Santos, Pereira & Marques 2017). \
+                  CASE is a TOML case file; without it the paper's case (Tables 1-2) is used."
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Linear flutter speed: lowest airspeed where a complex pair crosses into the right half-plane.
+    Flutter(FlutterArgs),
+    /// Time simulation from an initial disturbance; summary of the settled response.
+    Simulate(SimulateArgs),
+    /// Static equilibrium and eigenvalues (modal frequencies, damping ratios) at one airspeed.
+    Stability(StabilityArgs),
+    /// Case files.
+    Case {
+        #[command(subcommand)]
+        command: CaseCommand,
+    },
+}
+
+#[derive(Subcommand)]
+enum CaseCommand {
+    /// Print the embedded dos Santos et al. (2017) case as TOML, ready to copy and edit.
+    Show,
+    /// Validate a case file.
+    Check {
+        /// Case file (TOML).
+        case: PathBuf,
+    },
+}
+
+#[derive(Args)]
+struct Common {
+    /// Case file (TOML); omitted = the embedded dos Santos et al. (2017) case.
+    case: Option<PathBuf>,
+    /// Aerodynamic model: `bl` (12 states) or `bl-attached` (8 states, linear).
+    #[arg(long, value_parser = parse_aero)]
+    aero: Option<AeroKind>,
+    /// Print one JSON object on stdout instead of tables.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Args)]
+struct FlutterArgs {
+    #[command(flatten)]
+    common: Common,
+    /// Preset angle(s) in degrees (repeatable); default: the case's preset.
+    #[arg(long = "preset", allow_negative_numbers = true)]
+    presets: Vec<f64>,
+}
+
+#[derive(Args)]
+#[command(group(clap::ArgGroup::new("airspeed").required(true).args(["speed", "reduced_velocity"])))]
+struct SimulateArgs {
+    #[command(flatten)]
+    common: Common,
+    /// Airspeed U (m/s).
+    #[arg(long)]
+    speed: Option<f64>,
+    /// Reduced velocity U / (b w_t).
+    #[arg(long)]
+    reduced_velocity: Option<f64>,
+    /// Preset angle (deg); default: the case's preset.
+    #[arg(long, allow_negative_numbers = true)]
+    preset: Option<f64>,
+    /// Duration (s); default: the case's.
+    #[arg(long)]
+    duration: Option<f64>,
+    /// Time step (s); default: the case's.
+    #[arg(long)]
+    dt: Option<f64>,
+    /// Write timeseries.csv and summary.json into this folder.
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+#[derive(Args)]
+#[command(group(clap::ArgGroup::new("airspeed").required(true).args(["speed", "reduced_velocity"])))]
+struct StabilityArgs {
+    #[command(flatten)]
+    common: Common,
+    /// Airspeed U (m/s).
+    #[arg(long)]
+    speed: Option<f64>,
+    /// Reduced velocity U / (b w_t).
+    #[arg(long)]
+    reduced_velocity: Option<f64>,
+    /// Preset angle (deg); default: the case's preset.
+    #[arg(long, allow_negative_numbers = true)]
+    preset: Option<f64>,
+}
+
+fn parse_aero(s: &str) -> std::result::Result<AeroKind, String> {
+    s.parse::<AeroKind>().map_err(|e| e.to_string())
+}
+
+/// An error caused by the user's input (exit code 2).
+#[derive(Debug)]
+struct UserError(String);
+
+impl std::fmt::Display for UserError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for UserError {}
+
+fn user(msg: impl Into<String>) -> anyhow::Error {
+    UserError(msg.into()).into()
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            let is_user = e.downcast_ref::<UserError>().is_some()
+                || e.downcast_ref::<stallflutter::Error>()
+                    .is_some_and(|e| e.is_user_error());
+            eprintln!("error: {e:#}");
+            if is_user {
+                ExitCode::from(2)
+            } else {
+                ExitCode::from(1)
+            }
+        }
+    }
+}
+
+fn run(cli: Cli) -> Result<()> {
+    match cli.command {
+        Command::Flutter(a) => flutter(a),
+        Command::Simulate(a) => simulate(a),
+        Command::Stability(a) => stability(a),
+        Command::Case { command } => match command {
+            CaseCommand::Show => {
+                print!("{}", stallflutter::case::DOS_SANTOS_2017_TOML);
+                Ok(())
+            }
+            CaseCommand::Check { case } => {
+                let c = load_case(Some(&case))?;
+                println!("{}: ok ({})", case.display(), c.name);
+                Ok(())
+            }
+        },
+    }
+}
+
+fn load_case(path: Option<&Path>) -> Result<Case> {
+    match path {
+        None => Ok(Case::dos_santos_2017()),
+        Some(p) => {
+            let text = std::fs::read_to_string(p)
+                .map_err(|e| user(format!("cannot read case file {}: {e}", p.display())))?;
+            Case::from_toml_str(&text).map_err(|e| user(format!("{}: {e}", p.display())))
+        }
+    }
+}
+
+fn model(c: &Common) -> Result<Model> {
+    let case = load_case(c.case.as_deref())?;
+    let m = Model::new(&case)?;
+    Ok(match c.aero {
+        Some(k) => m.with_aero(k),
+        None => m,
+    })
+}
+
+fn airspeed(model: &Model, speed: Option<f64>, v: Option<f64>) -> Result<f64> {
+    let u = match (speed, v) {
+        (Some(u), _) => u,
+        (None, Some(v)) => {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(user(format!("--reduced-velocity must be > 0, got {v}")));
+            }
+            model.speed_from_reduced_velocity(v)
+        }
+        (None, None) => return Err(user("give --speed or --reduced-velocity")),
+    };
+    if !(u.is_finite() && u > 0.0) {
+        return Err(user(format!("--speed must be > 0 m/s, got {u}")));
+    }
+    Ok(u)
+}
+
+fn check_preset(p: f64) -> Result<f64> {
+    if p.is_finite() && p.abs() < 90.0 {
+        Ok(p)
+    } else {
+        Err(user(format!(
+            "--preset must be within (-90, 90) deg, got {p}"
+        )))
+    }
+}
+
+fn flutter(a: FlutterArgs) -> Result<()> {
+    let model = model(&a.common)?;
+    let presets = if a.presets.is_empty() {
+        vec![model.case().structure.preset_deg]
+    } else {
+        a.presets.clone()
+    };
+    let mut results = Vec::new();
+    let mut rows = Vec::new();
+    for p in presets {
+        let p = check_preset(p)?;
+        let r = model.flutter(p)?;
+        let (status, note) = match &r.outcome {
+            Flutter::Flutter { .. } => ("flutter", String::new()),
+            Flutter::NonSmooth { reasons, .. } => ("non-smooth", reasons.join("; ")),
+            Flutter::None { speed_max_m_s } => (
+                "none",
+                format!("no complex pair crosses below {speed_max_m_s} m/s"),
+            ),
+        };
+        results.push(json!({
+            "preset_deg": p,
+            "aero": r.aero,
+            "status": status,
+            "flutter_speed_m_s": r.speed_m_s(),
+            "reduced_velocity": r.reduced_velocity(),
+            "frequency_hz": r.frequency_hz(),
+            "note": note,
+            "detail": r.outcome,
+        }));
+        rows.push((p, r, status, note));
+    }
+    if a.common.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&json!({ "results": results }))?
+        );
+        return Ok(());
+    }
+    println!(
+        "Linear flutter ({} aerodynamics, eigenvalues at the static equilibrium)",
+        model.aero_kind().as_str()
+    );
+    println!(
+        "{:>10}  {:>12}  {:>10}  {:>10}  status",
+        "preset deg", "U_F (m/s)", "U/(b w_t)", "f_F (Hz)"
+    );
+    for (p, r, status, note) in rows {
+        match (r.speed_m_s(), r.reduced_velocity(), r.frequency_hz()) {
+            (Some(u), Some(v), Some(f)) => {
+                println!("{p:>10.2}  {u:>12.4}  {v:>10.4}  {f:>10.4}  {status}")
+            }
+            _ => println!(
+                "{p:>10.2}  {:>12}  {:>10}  {:>10}  {status}: {note}",
+                "-", "-", "-"
+            ),
+        }
+    }
+    Ok(())
+}
+
+fn simulate(a: SimulateArgs) -> Result<()> {
+    let model = model(&a.common)?;
+    let speed = airspeed(&model, a.speed, a.reduced_velocity)?;
+    let preset = check_preset(a.preset.unwrap_or(model.case().structure.preset_deg))?;
+    let mut opt = model.sim_options();
+    if let Some(d) = a.duration {
+        if !(d.is_finite() && d > 0.0) {
+            return Err(user(format!("--duration must be > 0 s, got {d}")));
+        }
+        opt.duration = d;
+    }
+    if let Some(dt) = a.dt {
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(user(format!("--dt must be > 0 s, got {dt}")));
+        }
+        opt.dt = dt;
+    }
+    if opt.dt > opt.duration {
+        return Err(user(format!(
+            "--dt ({} s) must not exceed the duration ({} s)",
+            opt.dt, opt.duration
+        )));
+    }
+    let sim = model.simulate(speed, preset, &opt)?;
+    let s = &sim.summary;
+    let summary = json!({
+        "speed_m_s": speed,
+        "reduced_velocity": speed / model.b_omega_pitch(),
+        "preset_deg": preset,
+        "aero": model.aero_kind().as_str(),
+        "dt_s": opt.dt,
+        "duration_s": opt.duration,
+        "simulated_s": sim.steps as f64 * opt.dt,
+        "response": s.response.as_str(),
+        "pitch_pp_deg": s.pitch_pp_deg,
+        "pitch_mean_deg": s.pitch_mean_deg,
+        "pitch_max_deg": s.pitch_max_deg,
+        "pitch_min_deg": s.pitch_min_deg,
+        "plunge_pp_mm": s.plunge_pp_mm,
+        "plunge_mean_mm": s.plunge_mean_mm,
+        "plunge_max_mm": s.plunge_max_mm,
+        "plunge_min_mm": s.plunge_min_mm,
+        "frequency_hz": s.frequency_hz,
+        "growth_rate_per_s": s.growth_rate_per_s,
+        "cycles": s.cycles,
+        "window_s": s.window_s,
+    });
+    if let Some(dir) = &a.out {
+        write_outputs(dir, &sim, &summary)?;
+    }
+    if a.common.json {
+        println!("{}", serde_json::to_string_pretty(&summary)?);
+        return Ok(());
+    }
+    println!(
+        "Simulation: U = {speed:.4} m/s (U/(b w_t) = {:.4}), preset {preset} deg, {} aerodynamics, dt = {} s, {} s",
+        speed / model.b_omega_pitch(),
+        model.aero_kind().as_str(),
+        opt.dt,
+        opt.duration
+    );
+    if s.response.as_str() == "diverging" {
+        println!(
+            "  stopped at t = {:.4} s: the response diverges",
+            sim.steps as f64 * opt.dt
+        );
+    }
+    println!(
+        "  settled window {:.2}-{:.2} s, {} cycles",
+        s.window_s[0], s.window_s[1], s.cycles
+    );
+    println!("  response           {}", s.response.as_str());
+    println!(
+        "  pitch  (deg)       mean {:>9.4}   peak-to-peak {:>9.4}   [{:.4}, {:.4}]",
+        s.pitch_mean_deg, s.pitch_pp_deg, s.pitch_min_deg, s.pitch_max_deg
+    );
+    println!(
+        "  plunge (mm)        mean {:>9.4}   peak-to-peak {:>9.4}   [{:.4}, {:.4}]",
+        s.plunge_mean_mm, s.plunge_pp_mm, s.plunge_min_mm, s.plunge_max_mm
+    );
+    match s.frequency_hz {
+        Some(f) => println!("  frequency (Hz)     {f:.4}"),
+        None => println!("  frequency (Hz)     -"),
+    }
+    if let Some(g) = s.growth_rate_per_s {
+        println!("  growth rate (1/s)  {g:.5}");
+    }
+    if let Some(dir) = &a.out {
+        println!("  wrote {}/timeseries.csv and summary.json", dir.display());
+    }
+    Ok(())
+}
+
+fn write_outputs(dir: &Path, sim: &Simulation, summary: &serde_json::Value) -> Result<()> {
+    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    let path = dir.join("timeseries.csv");
+    let mut w =
+        csv::Writer::from_path(&path).with_context(|| format!("writing {}", path.display()))?;
+    w.write_record([
+        "t_s",
+        "plunge_hb",
+        "plunge_mm",
+        "pitch_deg",
+        "incidence_deg",
+        "alpha_deg",
+        "plunge_rate_mm_s",
+        "pitch_rate_deg_s",
+        "cl",
+        "cm_ea",
+        "cn",
+        "cn_prime",
+        "f_a",
+        "tau_v",
+        "flow_phase",
+    ])?;
+    let ts = &sim.series;
+    for i in 0..ts.len() {
+        let row = [
+            ts.t[i],
+            ts.plunge_hb[i],
+            ts.plunge_mm[i],
+            ts.pitch_deg[i],
+            ts.incidence_deg[i],
+            ts.alpha_deg[i],
+            ts.plunge_rate_mm_s[i],
+            ts.pitch_rate_deg_s[i],
+            ts.cl[i],
+            ts.cm_ea[i],
+            ts.cn[i],
+            ts.cn_prime[i],
+            ts.f_a[i],
+            ts.tau_v[i],
+        ];
+        if row.iter().any(|v| !v.is_finite()) {
+            anyhow::bail!("non-finite value at t = {} s; not written", ts.t[i]);
+        }
+        let mut rec: Vec<String> = row.iter().map(|v| format!("{v:.10e}")).collect();
+        rec.push(
+            match ts.phase[i] {
+                0 => "attached",
+                1 => "vortex-shedding",
+                _ => "reattachment",
+            }
+            .to_string(),
+        );
+        w.write_record(&rec)?;
+    }
+    w.flush()?;
+    let sp = dir.join("summary.json");
+    std::fs::write(&sp, serde_json::to_string_pretty(summary)? + "\n")
+        .with_context(|| format!("writing {}", sp.display()))?;
+    Ok(())
+}
+
+fn stability(a: StabilityArgs) -> Result<()> {
+    let model = model(&a.common)?;
+    let speed = airspeed(&model, a.speed, a.reduced_velocity)?;
+    let preset = check_preset(a.preset.unwrap_or(model.case().structure.preset_deg))?;
+    let st = model.stability(speed, preset)?;
+    if a.common.json {
+        println!("{}", serde_json::to_string_pretty(&st)?);
+        return Ok(());
+    }
+    println!(
+        "Equilibrium at U = {speed:.4} m/s, preset {preset} deg ({}): alpha = {:.4} deg, pitch = {:.4} deg, plunge hb = {:.6}",
+        model.aero_kind().as_str(),
+        st.alpha_deg,
+        st.pitch_deg,
+        st.plunge_hb
+    );
+    for n in &st.nonsmooth {
+        println!("  note: {n}");
+    }
+    println!(
+        "{:>14}  {:>14}  {:>10}  {:>12}  {:>10}",
+        "Re (1/s)", "Im (rad/s)", "f (Hz)", "f_n (Hz)", "zeta"
+    );
+    for m in &st.modes {
+        println!(
+            "{:>14.5}  {:>14.5}  {:>10.4}  {:>12.4}  {:>10.5}",
+            m.real, m.imag, m.frequency_hz, m.natural_frequency_hz, m.damping_ratio
+        );
+    }
+    println!(
+        "real eigenvalues (1/s): {}",
+        st.real_eigenvalues
+            .iter()
+            .map(|r| format!("{r:.4e}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    Ok(())
+}

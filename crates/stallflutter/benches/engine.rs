@@ -1,0 +1,47 @@
+//! Benchmarks of the hot paths: one converged 20 s simulation of the default case at 15.5 m/s
+//! (target <= 20 ms), one flutter-speed search at zero preset (target <= 5 ms), and the
+//! right-hand side and Jacobian they are built from.
+use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use stallflutter::aero::Branch;
+use stallflutter::stability::{equilibrium, jacobian};
+use stallflutter::system::MAX_STATES;
+use stallflutter::{AeroKind, Case, Model};
+
+fn benches(c: &mut Criterion) {
+    let model = Model::new(&Case::dos_santos_2017()).expect("embedded case");
+    let opt = model.sim_options();
+    c.bench_function("simulate_20s_15.5ms_bl", |b| {
+        b.iter(|| {
+            model
+                .simulate(black_box(15.5), 0.0, &opt)
+                .expect("simulate")
+        })
+    });
+    let attached = model.clone().with_aero(AeroKind::BlAttached);
+    c.bench_function("simulate_20s_15.5ms_bl_attached", |b| {
+        b.iter(|| {
+            attached
+                .simulate(black_box(15.5), 0.0, &opt)
+                .expect("simulate")
+        })
+    });
+    c.bench_function("flutter_search_preset0_bl", |b| {
+        b.iter(|| model.flutter(black_box(0.0)).expect("flutter"))
+    });
+    c.bench_function("flutter_search_preset5_bl", |b| {
+        b.iter(|| model.flutter(black_box(5.0)).expect("flutter"))
+    });
+    let sys = model.system(15.5, 0.0).expect("system");
+    let (y, mode) = sys.initial_state(0.0, 0.02, 0.0, 0.0);
+    c.bench_function("rhs_bl", |b| {
+        let mut dy = [0.0; MAX_STATES];
+        b.iter(|| sys.rhs(black_box(&y), &mode, Branch::AsWritten, &mut dy))
+    });
+    let eq = equilibrium(&sys, None).expect("equilibrium");
+    c.bench_function("jacobian_bl", |b| {
+        b.iter(|| jacobian(&sys, black_box(&eq.state), &eq.mode, Branch::First))
+    });
+}
+
+criterion_group!(engine, benches);
+criterion_main!(engine);

@@ -1,0 +1,801 @@
+//! The 12-state Beddoes–Leishman dynamic-stall model (dos Santos et al. 2017, Eq. 4–31).
+//!
+//! * States `x1..x8` (Eq. 4–12) are the linear, attached-flow indicial model of Leishman and
+//!   Nguyen (1990): two circulatory lags `x1, x2` (which define the effective angle of attack
+//!   `alpha_E`, Eq. 12), non-circulatory lags `x3..x6, x8` (time constants of order `c/a`, a
+//!   fraction of a millisecond here: the stiff part) and the circulatory pitch-rate lag `x7`.
+//! * State `x9` lags the potential normal force (`Cn'`, Eq. 13–14) to represent the
+//!   leading-edge pressure response; `x10` and `x11` are the delayed separation points `f_a`
+//!   and `f_b` from the Kirchhoff law (Eq. 15–19); `x12` is the leading-edge vortex lift
+//!   (Eq. 21–24).
+//! * A discrete flow phase (attached, vortex shedding, reattachment) switches the time
+//!   constants `T_f`, `T_v` and the break angle `alpha_1` (Eq. 25–28). It is held constant over
+//!   a time step and updated at step boundaries.
+//!
+//! The `bl-attached` variant keeps only `x1..x8` (the paper's "linear aerodynamics":
+//! `Cl = Cn_p`, `Cm_ea = Cm_p + Cn_p (x_ea - 0.25)`).
+
+use super::{AeroDiagnostics, AeroInput, AeroLoads, AeroModel, Branch, FlowPhase};
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+/// Which states of the model are used.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum BlVariant {
+    /// All 12 states (dynamic stall).
+    Full,
+    /// The first 8 states only (linear attached-flow aerodynamics).
+    Attached,
+}
+
+/// Ambiguity A4: the vortex-lift state equation (Eq. 21).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum VortexLift {
+    /// `x12' = Cv' - (2U/c) x12 / T_v`: the classic Leishman–Beddoes increment form, in which
+    /// vortex lift accumulates from *changes* of `Cv` and decays with `T_v`.
+    Increment,
+    /// `x12' = (2U/c) (Cv - x12) / T_v`: a first-order lag of `Cv`.
+    Lag,
+}
+
+/// Ambiguity A5: when the vortex counter `tau_v` is reset.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TauVReset {
+    /// `tau_v` advances only in the vortex-shedding phase and returns to 0 when reattachment
+    /// starts (vortex lift can build again in the next cycle).
+    Reattachment,
+    /// `tau_v` keeps advancing after the vortex phase and is reset to 0 only at the next
+    /// vortex onset (`|Cn'| >= Cn1`).
+    NextOnset,
+}
+
+/// Ambiguity A5: how the sign test "`|alpha|` increasing" (`alpha alpha' >= 0`) gets `alpha'`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum AlphaRate {
+    /// `alpha'` from the state derivative (exact, no noise).
+    StateDerivative,
+    /// Backward difference of `alpha` over the last step (as in many step-by-step codes).
+    BackwardDifference,
+}
+
+/// Parameters of the Beddoes–Leishman model (paper Table 2 and the indicial constants).
+///
+/// Angles given in degrees are stored in degrees, as in the paper's tables.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BlParams {
+    /// Normal-force slope in the linear range `Cn_alpha` (1/rad).
+    pub cn_alpha: f64,
+    /// Static break angle `alpha_10` where `f = 0.7` (deg).
+    pub alpha1_deg: f64,
+    /// Kirchhoff constant `s1` (deg).
+    pub s1_deg: f64,
+    /// Kirchhoff constant `s2` (deg).
+    pub s2_deg: f64,
+    /// Pitching-moment constant `K0`.
+    pub k0: f64,
+    /// Pitching-moment constant `K1`.
+    pub k1: f64,
+    /// Pitching-moment constant `K2`.
+    pub k2: f64,
+    /// Exponent `m` of `sin(pi f^m)` in `Cm_f` (Eq. 20; typically 2).
+    #[serde(default = "default_m")]
+    pub m: f64,
+    /// Chordwise-force recovery factor `eta`.
+    pub eta: f64,
+    /// Critical normal-force coefficient `Cn1` for vortex onset.
+    pub cn1: f64,
+    /// Leading-edge pressure lag `T_p` (semichords).
+    pub tp: f64,
+    /// Separation-point lag `T_f0` (semichords).
+    pub tf0: f64,
+    /// Vortex-lift decay `T_v0` (semichords).
+    pub tv0: f64,
+    /// Vortex travel time over the chord `T_vl` (semichords).
+    pub tvl: f64,
+    /// Maximum change of `alpha_1` during the vortex phase `d_alpha1` (deg).
+    pub d_alpha1_deg: f64,
+    /// Aerodynamic-centre position `x_ac` from the leading edge (fraction of chord), A7.
+    #[serde(default = "default_xac")]
+    pub x_ac: f64,
+    /// Zero-lift pitching moment `Cm0` (about the quarter chord), A7.
+    #[serde(default)]
+    pub cm0: f64,
+    /// Indicial constants `[A1, A2, A3, A4]`.
+    #[serde(default = "default_a")]
+    pub a: [f64; 4],
+    /// Indicial constants `[b1, b2, b3, b4, b5]`.
+    #[serde(default = "default_b")]
+    pub b: [f64; 5],
+}
+
+fn default_m() -> f64 {
+    2.0
+}
+fn default_xac() -> f64 {
+    0.25
+}
+fn default_a() -> [f64; 4] {
+    [0.3, 0.7, 1.5, -0.5]
+}
+fn default_b() -> [f64; 5] {
+    [0.14, 0.53, 0.25, 0.1, 0.5]
+}
+
+impl BlParams {
+    /// The NACA 0012 set of the paper's Table 2 (Leishman and Beddoes 1986), `x_ac = 0.25`,
+    /// `Cm0 = 0`.
+    pub fn naca0012_dos_santos() -> Self {
+        Self {
+            cn_alpha: 6.188,
+            alpha1_deg: 15.25,
+            s1_deg: 3.0,
+            s2_deg: 2.3,
+            k0: 0.0025,
+            k1: -0.135,
+            k2: 0.04,
+            m: 2.0,
+            eta: 0.965,
+            cn1: 1.45,
+            tp: 1.7,
+            tf0: 3.0,
+            tv0: 6.0,
+            tvl: 7.0,
+            d_alpha1_deg: 2.1,
+            x_ac: 0.25,
+            cm0: 0.0,
+            a: default_a(),
+            b: default_b(),
+        }
+    }
+
+    /// Check every parameter; errors name `prefix.field`.
+    pub fn validate(&self, prefix: &str) -> Result<(), crate::Error> {
+        let f = |name: &str| format!("{prefix}.{name}");
+        let positive: [(&str, f64); 9] = [
+            ("cn_alpha", self.cn_alpha),
+            ("alpha1_deg", self.alpha1_deg),
+            ("s1_deg", self.s1_deg),
+            ("s2_deg", self.s2_deg),
+            ("cn1", self.cn1),
+            ("tp", self.tp),
+            ("tf0", self.tf0),
+            ("tv0", self.tv0),
+            ("tvl", self.tvl),
+        ];
+        for (name, v) in positive {
+            crate::error::check_positive(&f(name), v)?;
+        }
+        for (name, v) in [
+            ("k0", self.k0),
+            ("k1", self.k1),
+            ("k2", self.k2),
+            ("m", self.m),
+            ("eta", self.eta),
+            ("d_alpha1_deg", self.d_alpha1_deg),
+            ("x_ac", self.x_ac),
+            ("cm0", self.cm0),
+        ] {
+            crate::error::check_finite(&f(name), v)?;
+        }
+        for (i, v) in self.a.iter().enumerate() {
+            crate::error::check_finite(&format!("{prefix}.a[{i}]"), *v)?;
+        }
+        for (i, v) in self.b.iter().enumerate() {
+            crate::error::check_positive(&format!("{prefix}.b[{i}]"), *v)?;
+        }
+        if (self.a[0] + self.a[1] - 1.0).abs() > 1e-9 {
+            return Err(crate::Error::invalid(
+                &format!("{prefix}.a"),
+                "A1 + A2 must equal 1 (unit steady-state circulatory response)",
+            ));
+        }
+        if self.a[2] * self.b[3] + self.a[3] * self.b[2] <= 0.0 {
+            return Err(crate::Error::invalid(
+                &format!("{prefix}.a"),
+                "A3 b4 + A4 b3 must be > 0 (K_aM > 0)",
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Modelling options of the BL model (ambiguities A4–A6).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct BlOptions {
+    /// Which states are used.
+    pub variant: BlVariant,
+    /// A4: vortex-lift state equation.
+    pub vortex_lift: VortexLift,
+    /// A5: `tau_v` reset rule.
+    pub tau_v_reset: TauVReset,
+    /// A5: source of `alpha'` in the sign test.
+    pub alpha_rate: AlphaRate,
+    /// A6: `Cl = Cn cos(alpha) + sign * Ct sin(alpha)`; true for `+` (usual convention).
+    pub lift_ct_plus: bool,
+}
+
+impl Default for BlOptions {
+    fn default() -> Self {
+        Self {
+            variant: BlVariant::Full,
+            vortex_lift: VortexLift::Increment,
+            tau_v_reset: TauVReset::Reattachment,
+            alpha_rate: AlphaRate::StateDerivative,
+            lift_ct_plus: true,
+        }
+    }
+}
+
+/// Discrete state of the BL model, frozen during a time step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BlMode {
+    /// Flow phase.
+    pub phase: FlowPhase,
+    /// Vortex counter `tau_v` (semichords) at the start of the step.
+    pub tau_v: f64,
+    /// Whether `tau_v` advances (at `2U/c` per second).
+    pub tau_running: bool,
+    /// Separation-point lag `T_f` (semichords) for this step.
+    pub tf: f64,
+    /// Vortex decay `T_v` (semichords) for this step.
+    pub tv: f64,
+    /// Break angle `alpha_1` (deg) for this step.
+    pub alpha1_deg: f64,
+    /// `Cv` is active (`tau_v <= 2 T_vl`).
+    pub cv_active: bool,
+    /// Angle of attack at the last step boundary (rad), for [`AlphaRate::BackwardDifference`].
+    pub prev_alpha: f64,
+}
+
+/// The BL model prepared for one airspeed, speed of sound and chord.
+#[derive(Debug, Clone)]
+pub struct BeddoesLeishman {
+    p: BlParams,
+    opt: BlOptions,
+    speed: f64,
+    /// `w = 2U/c` (1/s).
+    w: f64,
+    mach: f64,
+    beta2: f64,
+    /// Diagonal of the attached-flow state matrix, Eq. 7 (1/s).
+    a: [f64; 8],
+    /// Output coefficients, Eq. 10.
+    c11: f64,
+    c12: f64,
+    c13: f64,
+    c14: f64,
+    c21: f64,
+    c22: f64,
+    c25: f64,
+    c26: f64,
+    c27: f64,
+    c28: f64,
+    /// `alpha_E = e1 x1 + e2 x2`, Eq. 12.
+    e1: f64,
+    e2: f64,
+    x_ea: f64,
+}
+
+/// Kirchhoff separation point, Eq. 15 (angles in degrees).
+#[inline]
+pub fn kirchhoff_f(alpha_deg: f64, alpha1_deg: f64, s1_deg: f64, s2_deg: f64) -> f64 {
+    let a = alpha_deg.abs();
+    if a <= alpha1_deg {
+        1.0 - 0.3 * ((a - alpha1_deg) / s1_deg).exp()
+    } else {
+        0.04 + 0.66 * ((alpha1_deg - a) / s2_deg).exp()
+    }
+}
+
+/// `((1 + sqrt f) / 2)^2`, the Kirchhoff normal-force factor, and its derivative in `f`.
+#[inline]
+fn kirchhoff_factor(f: f64) -> (f64, f64) {
+    let sf = f.max(1e-12).sqrt();
+    let h = 0.5 * (1.0 + sf);
+    (h * h, h / (2.0 * sf))
+}
+
+impl BeddoesLeishman {
+    /// Prepare the model for airspeed `speed` (m/s), speed of sound `sound` (m/s), chord
+    /// `chord` (m) and elastic axis `x_ea` (fraction of chord from the leading edge).
+    pub fn new(
+        p: &BlParams,
+        opt: BlOptions,
+        speed: f64,
+        sound: f64,
+        chord: f64,
+        x_ea: f64,
+    ) -> Self {
+        let [a1, a2, a3, a4] = p.a;
+        let [b1, b2, b3, b4, b5] = p.b;
+        let m = speed / sound;
+        let beta2 = 1.0 - m * m;
+        let beta = beta2.sqrt();
+        let ti = chord / sound;
+        let w = 2.0 * speed / chord;
+        let k_a = 0.75 / ((1.0 - m) + PI * beta2 * m * m * (a1 * b1 + a2 * b2));
+        let k_q = 0.75 / ((1.0 - m) + 2.0 * PI * beta2 * m * m * (a1 * b1 + a2 * b2));
+        let k_am = (a3 * b4 + a4 * b3) / (b3 * b4 * (1.0 - m));
+        let k_qm = 7.0 / (15.0 * (1.0 - m) + 3.0 * PI * beta * m * m * b5);
+        let a = [
+            -b1 * beta2 * w,
+            -b2 * beta2 * w,
+            -1.0 / (k_a * ti),
+            -1.0 / (k_q * ti),
+            -1.0 / (b3 * k_am * ti),
+            -1.0 / (b4 * k_am * ti),
+            -b5 * beta2 * w,
+            -1.0 / (k_qm * ti),
+        ];
+        let c11 = p.cn_alpha * beta2 * w * a1 * b1;
+        let c12 = p.cn_alpha * beta2 * w * a2 * b2;
+        Self {
+            c11,
+            c12,
+            c13: -(4.0 / m) / (k_a * ti),
+            c14: -(1.0 / m) / (k_q * ti),
+            c21: c11 * (0.25 - p.x_ac),
+            c22: c12 * (0.25 - p.x_ac),
+            c25: (a3 / m) / (b3 * k_am * ti),
+            c26: (a4 / m) / (b4 * k_am * ti),
+            c27: -(p.cn_alpha / 16.0) * b5 * beta2 * w,
+            c28: (7.0 / (12.0 * m)) / (k_qm * ti),
+            e1: beta2 * w * a1 * b1,
+            e2: beta2 * w * a2 * b2,
+            a,
+            p: p.clone(),
+            opt,
+            speed,
+            w,
+            mach: m,
+            beta2,
+            x_ea,
+        }
+    }
+
+    /// Mach number of the prepared flow.
+    pub fn mach(&self) -> f64 {
+        self.mach
+    }
+
+    /// The model options.
+    pub fn options(&self) -> &BlOptions {
+        &self.opt
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &BlParams {
+        &self.p
+    }
+
+    /// `beta^2 = 1 - M^2`.
+    pub fn beta2(&self) -> f64 {
+        self.beta2
+    }
+
+    /// Diagonal of the attached-flow state matrix `[A]` (Eq. 6–7), 1/s.
+    pub fn attached_diagonal(&self) -> [f64; 8] {
+        self.a
+    }
+
+    /// Potential (attached-flow) coefficients `(Cn_p, Cm_p)` (Eq. 5).
+    #[inline]
+    pub fn potential(&self, x: &[f64], alpha: f64, q: f64) -> (f64, f64) {
+        let m = self.mach;
+        let cn = self.c11 * x[0]
+            + self.c12 * x[1]
+            + self.c13 * x[2]
+            + self.c14 * x[3]
+            + (4.0 / m) * alpha
+            + (1.0 / m) * q;
+        let cm = self.c21 * x[0]
+            + self.c22 * x[1]
+            + self.c25 * x[4]
+            + self.c26 * x[5]
+            + self.c27 * x[6]
+            + self.c28 * x[7]
+            - (1.0 / m) * alpha
+            - (7.0 / (12.0 * m)) * q;
+        (cn, cm)
+    }
+
+    /// Effective circulatory angle of attack `alpha_E` (rad), Eq. 12.
+    #[inline]
+    pub fn alpha_e(&self, x: &[f64]) -> f64 {
+        self.e1 * x[0] + self.e2 * x[1]
+    }
+
+    #[inline]
+    fn f_of(&self, alpha_rad: f64, alpha1_deg: f64) -> f64 {
+        kirchhoff_f(
+            alpha_rad.to_degrees(),
+            alpha1_deg,
+            self.p.s1_deg,
+            self.p.s2_deg,
+        )
+    }
+
+    #[inline]
+    fn fhat(&self, fa: f64, fb: f64, branch: Branch) -> f64 {
+        match branch {
+            Branch::AsWritten => fa.max(fb),
+            Branch::First => fa,
+            Branch::Second => fb,
+        }
+    }
+
+    /// Time constants and break angle of Eq. 25–28 for a phase, vortex time and sign test.
+    fn schedule(&self, phase: FlowPhase, tau_v: f64, s: bool, fa: f64) -> (f64, f64, f64) {
+        let p = &self.p;
+        match phase {
+            FlowPhase::VortexShedding => {
+                let (tf, tv) = if tau_v > 2.0 * p.tvl {
+                    (4.0 * p.tf0, 0.9 * p.tv0)
+                } else if !s {
+                    (0.5 * p.tf0, 0.5 * p.tv0)
+                } else if tau_v <= p.tvl {
+                    (p.tf0, p.tv0)
+                } else {
+                    (p.tf0 / 3.0, 0.25 * p.tv0)
+                };
+                let a1 = if s {
+                    p.alpha1_deg
+                } else {
+                    p.alpha1_deg - (1.0 - fa).max(0.0).powf(0.25) * p.d_alpha1_deg
+                };
+                (tf, tv, a1)
+            }
+            FlowPhase::Reattachment => {
+                let tf = if fa >= 0.7 { p.tf0 } else { 2.0 * p.tf0 };
+                (tf, p.tv0, p.alpha1_deg)
+            }
+            FlowPhase::Attached => (p.tf0, p.tv0, p.alpha1_deg),
+        }
+    }
+
+    fn make_mode(
+        &self,
+        phase: FlowPhase,
+        tau_v: f64,
+        tau_running: bool,
+        s: bool,
+        fa: f64,
+        alpha: f64,
+    ) -> BlMode {
+        let (tf, tv, alpha1_deg) = self.schedule(phase, tau_v, s, fa);
+        BlMode {
+            phase,
+            tau_v,
+            tau_running,
+            tf,
+            tv,
+            alpha1_deg,
+            cv_active: tau_v <= 2.0 * self.p.tvl,
+            prev_alpha: alpha,
+        }
+    }
+
+    fn full(&self) -> bool {
+        self.opt.variant == BlVariant::Full
+    }
+}
+
+impl AeroModel for BeddoesLeishman {
+    type Mode = BlMode;
+
+    fn n_states(&self) -> usize {
+        match self.opt.variant {
+            BlVariant::Full => 12,
+            BlVariant::Attached => 8,
+        }
+    }
+
+    fn speed(&self) -> f64 {
+        self.speed
+    }
+
+    fn steady(&self, alpha: f64, x: &mut [f64]) -> BlMode {
+        // x_i = -B_i u / a_ii with u = (alpha, q = 0).
+        let inputs = [alpha, alpha, alpha, 0.0, alpha, alpha, 0.0, 0.0];
+        for i in 0..8 {
+            x[i] = -inputs[i] / self.a[i];
+        }
+        if !self.full() {
+            return self.make_mode(FlowPhase::Attached, 0.0, false, true, 1.0, alpha);
+        }
+        let (cnp, _) = self.potential(x, alpha, 0.0);
+        x[8] = cnp;
+        let stalled = cnp.abs() >= self.p.cn1;
+        // A flow settled at a stalled incidence has long shed its vortex.
+        let (phase, tau) = if stalled {
+            (FlowPhase::VortexShedding, 4.0 * self.p.tvl)
+        } else {
+            (FlowPhase::Attached, 0.0)
+        };
+        let mode = self.make_mode(phase, tau, stalled, true, 1.0, alpha);
+        x[9] = self.f_of(cnp / self.p.cn_alpha, mode.alpha1_deg);
+        x[10] = self.f_of(alpha, mode.alpha1_deg);
+        x[11] = 0.0;
+        let mode = self.make_mode(phase, tau, stalled, true, x[9], alpha);
+        if self.opt.vortex_lift == VortexLift::Lag && mode.cv_active {
+            let (kf, _) = kirchhoff_factor(x[9]);
+            x[11] = self.p.cn_alpha * (1.0 - kf) * self.alpha_e(x);
+        }
+        mode
+    }
+
+    fn advance(&self, mode: &BlMode, elapsed: f64) -> BlMode {
+        let mut m = *mode;
+        if m.tau_running {
+            m.tau_v += self.w * elapsed;
+        }
+        m
+    }
+
+    #[inline]
+    fn loads(&self, x: &[f64], alpha: f64, q: f64, mode: &BlMode, branch: Branch) -> AeroLoads {
+        let (cnp, cmp) = self.potential(x, alpha, q);
+        let (sa, ca) = alpha.sin_cos();
+        if !self.full() {
+            let cm_ea = cmp + cnp * (self.x_ea - 0.25);
+            return AeroLoads {
+                cn: cnp,
+                cm: cmp,
+                ct: 0.0,
+                cl: cnp,
+                cm_ea,
+            };
+        }
+        let p = &self.p;
+        let ae = self.alpha_e(x);
+        let fa = x[9].clamp(0.0, 1.0);
+        let fb = x[10].clamp(0.0, 1.0);
+        let fh = self.fhat(fa, fb, branch);
+        let (kf, _) = kirchhoff_factor(fa);
+        let cn_c = p.cn_alpha * ae;
+        let cnf = kf * cn_c;
+        let cmf = (p.k0 + p.k1 * (1.0 - fh) + p.k2 * (PI * fh.powf(p.m)).sin()) * cn_c + p.cm0;
+        let ctf = p.eta * p.cn_alpha * fa.sqrt() * ae * ae;
+        let cnv = x[11];
+        let tau = mode.tau_v.clamp(0.0, 2.0 * p.tvl);
+        let cmv = -0.25 * (1.0 - (PI * tau / p.tvl).cos()) * cnv;
+        let cn = cnp + cnf + cnv - cn_c;
+        let cm = cmp + cmf + cmv;
+        let ct = ctf;
+        let sign = if self.opt.lift_ct_plus { 1.0 } else { -1.0 };
+        let cl = cn * ca + sign * ct * sa;
+        let cm_ea = cn * (self.x_ea - 0.25) + cm;
+        AeroLoads {
+            cn,
+            cm,
+            ct,
+            cl,
+            cm_ea,
+        }
+    }
+
+    #[inline]
+    fn derivatives(
+        &self,
+        x: &[f64],
+        input: &AeroInput,
+        mode: &BlMode,
+        branch: Branch,
+        dx: &mut [f64],
+    ) {
+        let _ = branch;
+        let (alpha, q) = (input.alpha, input.q);
+        let a = &self.a;
+        let u1 = alpha + 0.5 * q;
+        dx[0] = a[0] * x[0] + u1;
+        dx[1] = a[1] * x[1] + u1;
+        dx[2] = a[2] * x[2] + alpha;
+        dx[3] = a[3] * x[3] + q;
+        dx[4] = a[4] * x[4] + alpha;
+        dx[5] = a[5] * x[5] + alpha;
+        dx[6] = a[6] * x[6] + q;
+        dx[7] = a[7] * x[7] + q;
+        if !self.full() {
+            return;
+        }
+        let p = &self.p;
+        let w = self.w;
+        let (cnp, _) = self.potential(x, alpha, q);
+        dx[8] = w * (cnp - x[8]) / p.tp;
+        let fa = x[9];
+        dx[9] = w * (self.f_of(x[8] / p.cn_alpha, mode.alpha1_deg) - fa) / mode.tf;
+        dx[10] = w * 2.0 * (self.f_of(alpha, mode.alpha1_deg) - x[10]) / p.tf0;
+        let ae = self.alpha_e(x);
+        let (kf, dkf) = kirchhoff_factor(fa.clamp(0.0, 1.0));
+        match self.opt.vortex_lift {
+            VortexLift::Increment => {
+                let cv_dot = if mode.cv_active {
+                    let ae_dot = self.e1 * dx[0] + self.e2 * dx[1];
+                    p.cn_alpha * ((1.0 - kf) * ae_dot - dkf * dx[9] * ae)
+                } else {
+                    0.0
+                };
+                dx[11] = cv_dot - w * x[11] / mode.tv;
+            }
+            VortexLift::Lag => {
+                let cv = if mode.cv_active {
+                    p.cn_alpha * (1.0 - kf) * ae
+                } else {
+                    0.0
+                };
+                dx[11] = w * (cv - x[11]) / mode.tv;
+            }
+        }
+    }
+
+    fn stiff_diagonal(&self, mode: &BlMode, l: &mut [f64]) {
+        l[..8].copy_from_slice(&self.a);
+        if self.full() {
+            let w = self.w;
+            l[8] = -w / self.p.tp;
+            l[9] = -w / mode.tf;
+            l[10] = -2.0 * w / self.p.tf0;
+            l[11] = -w / mode.tv;
+        }
+    }
+
+    fn update_mode(&self, x: &[f64], input: &AeroInput, mode: &mut BlMode, dt: f64) -> bool {
+        if !self.full() {
+            return false;
+        }
+        let p = &self.p;
+        let alpha = input.alpha;
+        let s = match self.opt.alpha_rate {
+            AlphaRate::StateDerivative => alpha * input.alpha_dot >= 0.0,
+            AlphaRate::BackwardDifference => alpha * (alpha - mode.prev_alpha) >= 0.0,
+        };
+        let cnp_abs = x[8].abs();
+        let fa = x[9];
+        let mut tau = if mode.tau_running {
+            mode.tau_v + self.w * dt
+        } else {
+            mode.tau_v
+        };
+        let mut running = mode.tau_running;
+        let phase = match mode.phase {
+            FlowPhase::Attached | FlowPhase::Reattachment if cnp_abs >= p.cn1 => {
+                tau = 0.0;
+                running = true;
+                FlowPhase::VortexShedding
+            }
+            FlowPhase::Reattachment if fa >= 0.7 => FlowPhase::Attached,
+            FlowPhase::VortexShedding if cnp_abs < p.cn1 && !s => {
+                if self.opt.tau_v_reset == TauVReset::Reattachment {
+                    tau = 0.0;
+                    running = false;
+                }
+                FlowPhase::Reattachment
+            }
+            ph => ph,
+        };
+        let new = self.make_mode(phase, tau, running, s, fa, alpha);
+        let changed = new.phase != mode.phase
+            || new.tf != mode.tf
+            || new.tv != mode.tv
+            || new.alpha1_deg != mode.alpha1_deg
+            || new.cv_active != mode.cv_active
+            || (new.tau_v - self.advance(mode, dt).tau_v).abs() > 0.0;
+        *mode = new;
+        changed
+    }
+
+    fn diagnostics(&self, x: &[f64], input: &AeroInput, mode: &BlMode) -> AeroDiagnostics {
+        let ae = self.alpha_e(x);
+        if !self.full() {
+            let (cnp, _) = self.potential(x, input.alpha, input.q);
+            return AeroDiagnostics {
+                cn_prime: cnp,
+                f_a: 1.0,
+                f_b: 1.0,
+                tau_v: 0.0,
+                alpha_e: ae,
+                phase: FlowPhase::Attached,
+            };
+        }
+        AeroDiagnostics {
+            cn_prime: x[8],
+            f_a: x[9],
+            f_b: x[10],
+            tau_v: mode.tau_v,
+            alpha_e: ae,
+            phase: mode.phase,
+        }
+    }
+
+    fn nonsmooth_at(&self, x: &[f64], alpha: f64, mode: &BlMode) -> Vec<String> {
+        let mut out = Vec::new();
+        if !self.full() {
+            return out;
+        }
+        let p = &self.p;
+        if mode.phase == FlowPhase::VortexShedding || x[8].abs() >= p.cn1 {
+            out.push(format!(
+                "|Cn'| = {:.4} >= Cn1 = {}: the equilibrium is in the vortex-shedding phase, where \
+                 alpha_1 switches with the sign of alpha*alpha'",
+                x[8].abs(),
+                p.cn1
+            ));
+        }
+        let a_deg = alpha.to_degrees().abs();
+        if (a_deg - mode.alpha1_deg).abs() < 1e-6 {
+            out.push(format!(
+                "|alpha| = alpha_1 = {:.4} deg: kink of the Kirchhoff law",
+                mode.alpha1_deg
+            ));
+        }
+        if self.alpha_e(x).abs() > 1e-12 && (x[9] - x[10]).abs() < 1e-9 {
+            out.push("f_a = f_b: f_hat = max(f_a, f_b) is at its kink".to_string());
+        }
+        out
+    }
+
+    fn state_scale(&self, i: usize) -> f64 {
+        if i < 8 {
+            1.0 / self.a[i].abs()
+        } else {
+            1.0
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn model(variant: BlVariant) -> BeddoesLeishman {
+        let opt = BlOptions {
+            variant,
+            ..BlOptions::default()
+        };
+        BeddoesLeishman::new(
+            &BlParams::naca0012_dos_santos(),
+            opt,
+            15.0,
+            340.0,
+            0.25,
+            0.25,
+        )
+    }
+
+    #[test]
+    fn kirchhoff_is_continuous_at_break_and_equals_0p7() {
+        let f = |a| kirchhoff_f(a, 15.25, 3.0, 2.3);
+        assert!((f(15.25) - 0.7).abs() < 1e-15);
+        assert!((f(15.25 + 1e-9) - 0.7).abs() < 1e-9);
+        assert!((f(-20.0) - f(20.0)).abs() < 1e-15);
+    }
+
+    #[test]
+    fn steady_state_is_a_fixed_point_and_cn_p_equals_slope_times_alpha() {
+        for variant in [BlVariant::Full, BlVariant::Attached] {
+            let m = model(variant);
+            let alpha = 5f64.to_radians();
+            let mut x = [0.0; 12];
+            let mode = m.steady(alpha, &mut x);
+            let mut dx = [0.0; 12];
+            let inp = AeroInput {
+                alpha,
+                q: 0.0,
+                alpha_dot: 0.0,
+            };
+            m.derivatives(&x, &inp, &mode, Branch::AsWritten, &mut dx);
+            for (i, d) in dx.iter().enumerate().take(m.n_states()) {
+                assert!(d.abs() < 1e-9, "state {i}: derivative {d}");
+            }
+            let (cnp, cmp) = m.potential(&x, alpha, 0.0);
+            // Non-circulatory parts vanish: Cn_p = Cn_alpha * alpha, Cm_p = 0 (x_ac = 0.25).
+            assert!((cnp - 6.188 * alpha).abs() < 1e-10, "{cnp}");
+            assert!(cmp.abs() < 1e-10, "{cmp}");
+        }
+    }
+}

@@ -1,0 +1,153 @@
+//! Unsteady aerodynamic models of a 2-D airfoil section.
+//!
+//! A model is a set of first-order states `x` driven by the motion (angle of attack `alpha`,
+//! dimensionless pitch rate `q = theta' c / U` and their rates) plus a discrete *mode* (the flow
+//! phase of a dynamic-stall model) that changes only at step boundaries. Models are prepared
+//! for one airspeed ([`AeroModel`] is the prepared form), so every constant that depends on the
+//! airspeed is computed once.
+//!
+//! The state equations are written `x' = L x + N(x, inputs)` with a diagonal `L`
+//! ([`AeroModel::stiff_diagonal`]): the integrator treats `L` exactly (exponential integration),
+//! which removes the stiffness of the non-circulatory states of Beddoes–Leishman.
+
+pub mod beddoes_leishman;
+
+use serde::{Deserialize, Serialize};
+
+/// Largest number of aerodynamic states any model here uses.
+pub const MAX_AERO_STATES: usize = 12;
+
+/// Motion seen by the aerodynamic model at one instant.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct AeroInput {
+    /// Angle of attack `alpha` (rad), Eq. 2.
+    pub alpha: f64,
+    /// Dimensionless pitch rate `q = theta' c / U`, Eq. 3.
+    pub q: f64,
+    /// Rate of the angle of attack `alpha'` (rad/s), from the state derivative.
+    pub alpha_dot: f64,
+}
+
+/// Aerodynamic coefficients at one instant.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+pub struct AeroLoads {
+    /// Normal-force coefficient Cn (Eq. 29).
+    pub cn: f64,
+    /// Pitching-moment coefficient about the quarter chord (Eq. 29), nose up positive.
+    pub cm: f64,
+    /// Chordwise (tangential) force coefficient Ct, positive towards the leading edge (Eq. 29).
+    pub ct: f64,
+    /// Lift coefficient Cl (Eq. 30, with the sign convention A6).
+    pub cl: f64,
+    /// Pitching-moment coefficient about the elastic axis (Eq. 31), nose up positive.
+    pub cm_ea: f64,
+}
+
+/// Flow phase of a dynamic-stall model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum FlowPhase {
+    /// Attached flow (or trailing-edge separation without a leading-edge vortex).
+    Attached,
+    /// Leading-edge vortex shedding, from `|Cn'| >= Cn1` until reattachment starts.
+    VortexShedding,
+    /// Reattachment, from `|Cn'| < Cn1` with `|alpha|` decreasing until `f_a >= 0.7`.
+    Reattachment,
+}
+
+impl FlowPhase {
+    /// Integer code used in time-series files: 0 attached, 1 vortex shedding, 2 reattachment.
+    pub fn code(self) -> u8 {
+        match self {
+            FlowPhase::Attached => 0,
+            FlowPhase::VortexShedding => 1,
+            FlowPhase::Reattachment => 2,
+        }
+    }
+}
+
+/// Internal quantities of a model, for output and analysis.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct AeroDiagnostics {
+    /// Lagged normal-force coefficient Cn' (Eq. 14).
+    pub cn_prime: f64,
+    /// Delayed separation point `f_a` (Eq. 17); 1 for attached-only models.
+    pub f_a: f64,
+    /// Separation point from the instantaneous alpha, `f_b` (Eq. 19); 1 for attached-only models.
+    pub f_b: f64,
+    /// Dimensionless vortex time `tau_v` (semichords travelled since vortex onset).
+    pub tau_v: f64,
+    /// Effective circulatory angle of attack `alpha_E` (rad), Eq. 12.
+    pub alpha_e: f64,
+    /// Flow phase.
+    pub phase: FlowPhase,
+}
+
+/// Which branch of a non-smooth function to use when linearising at a tie.
+///
+/// Used by [`crate::stability`] to obtain one-sided Jacobians where the model's equations have a
+/// kink exactly at the equilibrium (e.g. `f_hat = max(f_a, f_b)` with `f_a = f_b` there).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Branch {
+    /// The model as written (e.g. `max`).
+    #[default]
+    AsWritten,
+    /// First one-sided branch (for BL: `f_hat = f_a`).
+    First,
+    /// Second one-sided branch (for BL: `f_hat = f_b`).
+    Second,
+}
+
+/// An unsteady aerodynamic model prepared for one airspeed.
+pub trait AeroModel {
+    /// Discrete state, constant during a time step.
+    type Mode: Copy + std::fmt::Debug + PartialEq;
+
+    /// Number of continuous states (at most [`MAX_AERO_STATES`]).
+    fn n_states(&self) -> usize;
+
+    /// Airspeed U (m/s) the model was prepared for.
+    fn speed(&self) -> f64;
+
+    /// Steady state for a constant angle of attack `alpha` (rad) with `q = 0`: writes the states
+    /// and returns the mode of a flow settled at that incidence.
+    fn steady(&self, alpha: f64, x: &mut [f64]) -> Self::Mode;
+
+    /// The mode `elapsed` seconds into a step that started in `mode` (continuous counters advance).
+    fn advance(&self, mode: &Self::Mode, elapsed: f64) -> Self::Mode {
+        let _ = elapsed;
+        *mode
+    }
+
+    /// Coefficients from states and motion. They do not depend on rates, so the structural
+    /// accelerations (and hence `alpha'`) follow without an algebraic loop.
+    fn loads(&self, x: &[f64], alpha: f64, q: f64, mode: &Self::Mode, branch: Branch) -> AeroLoads;
+
+    /// State derivatives `x'` (1/s times the state's unit).
+    fn derivatives(
+        &self,
+        x: &[f64],
+        input: &AeroInput,
+        mode: &Self::Mode,
+        branch: Branch,
+        dx: &mut [f64],
+    );
+
+    /// Diagonal `L` (1/s) of the linear decay part of the state equations in this mode.
+    fn stiff_diagonal(&self, mode: &Self::Mode, l: &mut [f64]);
+
+    /// Update the discrete state at a step boundary from the states and motion there.
+    /// `dt` is the step just taken (s). Returns true if the frozen quantities changed.
+    fn update_mode(&self, x: &[f64], input: &AeroInput, mode: &mut Self::Mode, dt: f64) -> bool;
+
+    /// Diagnostics at one instant.
+    fn diagnostics(&self, x: &[f64], input: &AeroInput, mode: &Self::Mode) -> AeroDiagnostics;
+
+    /// Non-smooth features active at an equilibrium (for the stability analysis). Empty if the
+    /// equations are smooth there.
+    fn nonsmooth_at(&self, x: &[f64], alpha: f64, mode: &Self::Mode) -> Vec<String>;
+
+    /// Typical magnitude of each state for a unit angle of attack (used to scale
+    /// finite-difference steps).
+    fn state_scale(&self, i: usize) -> f64;
+}

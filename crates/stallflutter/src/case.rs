@@ -1,0 +1,527 @@
+//! Case files: serde types for the TOML format, validation with field-named errors, and the
+//! embedded dos Santos et al. (2017) case.
+//!
+//! Every table rejects unknown keys. See `docs/model.md` for the meaning of each convention
+//! (A1–A7) and `cases/dos-santos-2017.toml` for a complete, commented example.
+
+use crate::aero::beddoes_leishman::{AlphaRate, BlParams, TauVReset, VortexLift};
+use crate::error::{check_finite, check_positive};
+use crate::structure::SpringLaw;
+use crate::{Error, Result};
+use serde::{Deserialize, Serialize};
+
+/// The dos Santos, Pereira & Marques (2017) case (paper Tables 1–2), as TOML.
+pub const DOS_SANTOS_2017_TOML: &str = include_str!("../../../cases/dos-santos-2017.toml");
+
+/// A complete case: structure, flow, aerodynamics, conventions and run settings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Case {
+    /// Short name.
+    #[serde(default)]
+    pub name: String,
+    /// Free text (source, notes).
+    #[serde(default)]
+    pub description: String,
+    /// The typical section.
+    pub structure: StructureCase,
+    /// Free-stream properties.
+    pub flow: FlowCase,
+    /// Aerodynamic model and its parameters.
+    pub aero: AeroCase,
+    /// Readings of the paper's ambiguous equations (A1–A6; A7 values live in `flow`/`aero`).
+    #[serde(default)]
+    pub conventions: Conventions,
+    /// Time-simulation settings.
+    #[serde(default)]
+    pub simulation: SimulationCase,
+    /// Flutter-search settings.
+    #[serde(default)]
+    pub flutter: FlutterCase,
+}
+
+/// Structural parameters (paper Table 1).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StructureCase {
+    /// Chord c (m).
+    pub chord_m: f64,
+    /// Airfoil mass `m_a` (kg): the pitching mass.
+    pub airfoil_mass_kg: f64,
+    /// Total moving mass `m_T` (kg): the plunging mass (airfoil plus suspension).
+    pub total_mass_kg: f64,
+    /// Uncoupled plunge natural frequency `w_h` (rad/s); see convention A2.
+    pub plunge_frequency_rad_s: f64,
+    /// Uncoupled pitch natural frequency `w_t` (rad/s).
+    pub pitch_frequency_rad_s: f64,
+    /// CG offset aft of the elastic axis `x_t` (semichords).
+    pub cg_offset: f64,
+    /// Elastic-axis position from the leading edge `x_ea` (fraction of chord).
+    pub elastic_axis: f64,
+    /// Radius of gyration about the elastic axis `r_t` (semichords).
+    pub radius_of_gyration: f64,
+    /// Damping matrix `[[d11, d12], [d21, d22]]` as printed in the source; units per A3.
+    pub damping: [[f64; 2]; 2],
+    /// Preset angle `theta_p` (deg), the wind-off equilibrium incidence.
+    #[serde(default)]
+    pub preset_deg: f64,
+    /// Pitch spring law `F(tb)`, tb in rad.
+    #[serde(default = "linear")]
+    pub pitch_spring: SpringLaw,
+    /// Plunge spring law `P(hb)`.
+    #[serde(default = "linear")]
+    pub plunge_spring: SpringLaw,
+}
+
+fn linear() -> SpringLaw {
+    SpringLaw::Linear
+}
+
+/// Free-stream properties.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FlowCase {
+    /// Air density (kg/m³).
+    pub density_kg_m3: f64,
+    /// Speed of sound (m/s), A7 (not given in the paper).
+    #[serde(default = "default_sound")]
+    pub speed_of_sound_m_s: f64,
+}
+
+fn default_sound() -> f64 {
+    340.0
+}
+
+/// Aerodynamic model choice.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum AeroKind {
+    /// Beddoes–Leishman, all 12 states.
+    Bl,
+    /// Beddoes–Leishman attached flow, first 8 states (linear aerodynamics).
+    BlAttached,
+}
+
+impl AeroKind {
+    /// Name as used on the command line and in case files.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            AeroKind::Bl => "bl",
+            AeroKind::BlAttached => "bl-attached",
+        }
+    }
+}
+
+impl std::str::FromStr for AeroKind {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self> {
+        match s {
+            "bl" => Ok(AeroKind::Bl),
+            "bl-attached" => Ok(AeroKind::BlAttached),
+            _ => Err(Error::invalid(
+                "aero.model",
+                format!("unknown model `{s}` (expected `bl` or `bl-attached`)"),
+            )),
+        }
+    }
+}
+
+/// Aerodynamics.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AeroCase {
+    /// Model.
+    pub model: AeroKind,
+    /// Beddoes–Leishman parameters (paper Table 2).
+    pub beddoes_leishman: BlParams,
+}
+
+/// A1: length scale of the dimensionless plunge in the kinematics (`h = L hb`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PlungeLength {
+    /// `L = b = c/2`, consistent with the `4U²/(mu pi c²)` factor of Eq. 1.
+    Semichord,
+    /// `L = c`.
+    Chord,
+}
+
+/// A2: the plunge stiffness entry of Eq. 1.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PlungeStiffness {
+    /// `w_h²` as printed (`w_h` then refers to the airfoil mass alone).
+    AsPrinted,
+    /// `mu_e w_h²` (`w_h` is the uncoupled frequency of the whole moving mass).
+    TotalMass,
+}
+
+/// A3: units of the printed damping matrix.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum DampingScaling {
+    /// `d_ij` enter Eq. 1 as printed (1/s).
+    AsPrinted,
+    /// `d_ij / m_a`: the printed values are dimensional per unit of Eq. 1 times the airfoil mass.
+    PerAirfoilMass,
+    /// `d_ij / m_T`.
+    PerTotalMass,
+    /// Dimensional SI damping (N s/m, N s, N s, N m s) made nondimensional like Eq. 1:
+    /// `d11/m_a`, `d12/(m_a b)`, `d21/(m_a b)`, `d22/(m_a b²)`.
+    DimensionalSi,
+}
+
+/// A6: sign of the tangential force in `Cl` (Eq. 30).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum LiftTangential {
+    /// `Cl = Cn cos(alpha) + Ct sin(alpha)` (the usual convention, Ct positive forward).
+    Standard,
+    /// `Cl = Cn cos(alpha) - Ct sin(alpha)` as printed in Eq. 30.
+    AsPrinted,
+}
+
+/// The named readings of the ambiguous parts of the paper (spec A1–A6).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Conventions {
+    /// A1.
+    #[serde(default = "d_pl")]
+    pub plunge_length: PlungeLength,
+    /// A2.
+    #[serde(default = "d_ps")]
+    pub plunge_stiffness: PlungeStiffness,
+    /// A3.
+    #[serde(default = "d_ds")]
+    pub damping: DampingScaling,
+    /// A4.
+    #[serde(default = "d_vl")]
+    pub vortex_lift: VortexLift,
+    /// A5 (reset rule).
+    #[serde(default = "d_tr")]
+    pub tau_v_reset: TauVReset,
+    /// A5 (source of `alpha'` in the sign test).
+    #[serde(default = "d_ar")]
+    pub alpha_rate: AlphaRate,
+    /// A6.
+    #[serde(default = "d_lt")]
+    pub lift_tangential: LiftTangential,
+}
+
+fn d_pl() -> PlungeLength {
+    PlungeLength::Semichord
+}
+fn d_ps() -> PlungeStiffness {
+    PlungeStiffness::TotalMass
+}
+fn d_ds() -> DampingScaling {
+    DampingScaling::PerAirfoilMass
+}
+fn d_vl() -> VortexLift {
+    VortexLift::Increment
+}
+fn d_tr() -> TauVReset {
+    TauVReset::Reattachment
+}
+fn d_ar() -> AlphaRate {
+    AlphaRate::StateDerivative
+}
+fn d_lt() -> LiftTangential {
+    LiftTangential::Standard
+}
+
+impl Default for Conventions {
+    fn default() -> Self {
+        Self {
+            plunge_length: d_pl(),
+            plunge_stiffness: d_ps(),
+            damping: d_ds(),
+            vortex_lift: d_vl(),
+            tau_v_reset: d_tr(),
+            alpha_rate: d_ar(),
+            lift_tangential: d_lt(),
+        }
+    }
+}
+
+/// Initial disturbance of a time simulation.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InitialCase {
+    /// Structural pitch displacement (deg).
+    #[serde(default = "one")]
+    pub pitch_deg: f64,
+    /// Plunge displacement (mm, positive down).
+    #[serde(default)]
+    pub plunge_mm: f64,
+    /// Pitch rate (deg/s).
+    #[serde(default)]
+    pub pitch_rate_deg_s: f64,
+    /// Plunge rate (mm/s).
+    #[serde(default)]
+    pub plunge_rate_mm_s: f64,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+impl Default for InitialCase {
+    fn default() -> Self {
+        Self {
+            pitch_deg: 1.0,
+            plunge_mm: 0.0,
+            pitch_rate_deg_s: 0.0,
+            plunge_rate_mm_s: 0.0,
+        }
+    }
+}
+
+/// Time-simulation settings.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SimulationCase {
+    /// Duration (s).
+    #[serde(default = "d_dur")]
+    pub duration_s: f64,
+    /// Time step (s).
+    #[serde(default = "d_dt")]
+    pub dt_s: f64,
+    /// Store every n-th step.
+    #[serde(default = "d_every")]
+    pub output_every: usize,
+    /// Fraction of the run, at its end, used for the summary.
+    #[serde(default = "d_settle")]
+    pub settle_fraction: f64,
+    /// Initial disturbance.
+    #[serde(default)]
+    pub initial: InitialCase,
+}
+
+fn d_dur() -> f64 {
+    20.0
+}
+fn d_dt() -> f64 {
+    1e-3
+}
+fn d_every() -> usize {
+    1
+}
+fn d_settle() -> f64 {
+    0.5
+}
+
+impl Default for SimulationCase {
+    fn default() -> Self {
+        Self {
+            duration_s: d_dur(),
+            dt_s: d_dt(),
+            output_every: d_every(),
+            settle_fraction: d_settle(),
+            initial: InitialCase::default(),
+        }
+    }
+}
+
+/// Flutter-search settings.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FlutterCase {
+    /// Start of the sweep (m/s).
+    #[serde(default = "d_umin")]
+    pub speed_min_m_s: f64,
+    /// End of the sweep (m/s).
+    #[serde(default = "d_umax")]
+    pub speed_max_m_s: f64,
+    /// Sweep step (m/s).
+    #[serde(default = "d_ustep")]
+    pub speed_step_m_s: f64,
+    /// Brent tolerance (m/s).
+    #[serde(default = "d_utol")]
+    pub tolerance_m_s: f64,
+    /// Largest spread (m/s) between the one-sided linearisations at a kink of the model for
+    /// which one flutter speed is reported; above it the result is `non-smooth`.
+    #[serde(default = "d_ktol")]
+    pub kink_tolerance_m_s: f64,
+}
+
+fn d_umin() -> f64 {
+    1.0
+}
+fn d_umax() -> f64 {
+    60.0
+}
+fn d_ustep() -> f64 {
+    1.0
+}
+fn d_utol() -> f64 {
+    1e-4
+}
+fn d_ktol() -> f64 {
+    0.01
+}
+
+impl Default for FlutterCase {
+    fn default() -> Self {
+        Self {
+            speed_min_m_s: d_umin(),
+            speed_max_m_s: d_umax(),
+            speed_step_m_s: d_ustep(),
+            tolerance_m_s: d_utol(),
+            kink_tolerance_m_s: d_ktol(),
+        }
+    }
+}
+
+impl Case {
+    /// The embedded dos Santos et al. (2017) case.
+    pub fn dos_santos_2017() -> Self {
+        // The embedded file is part of the build and covered by tests; failure is a bug.
+        Self::from_toml_str(DOS_SANTOS_2017_TOML).unwrap_or_else(|e| panic!("embedded case: {e}"))
+    }
+
+    /// Parse and validate a case from TOML text.
+    pub fn from_toml_str(text: &str) -> Result<Self> {
+        let case: Case = toml::from_str(text).map_err(|e| Error::Parse(e.to_string()))?;
+        case.validate()?;
+        Ok(case)
+    }
+
+    /// The case as TOML text.
+    pub fn to_toml_string(&self) -> String {
+        toml::to_string_pretty(self).unwrap_or_default()
+    }
+
+    /// Check every value; the error names the field and the reason.
+    pub fn validate(&self) -> Result<()> {
+        let s = &self.structure;
+        check_positive("structure.chord_m", s.chord_m)?;
+        check_positive("structure.airfoil_mass_kg", s.airfoil_mass_kg)?;
+        check_positive("structure.total_mass_kg", s.total_mass_kg)?;
+        if s.total_mass_kg < s.airfoil_mass_kg {
+            return Err(Error::invalid(
+                "structure.total_mass_kg",
+                format!(
+                    "the plunging mass ({}) must include the airfoil mass ({})",
+                    s.total_mass_kg, s.airfoil_mass_kg
+                ),
+            ));
+        }
+        check_positive("structure.plunge_frequency_rad_s", s.plunge_frequency_rad_s)?;
+        check_positive("structure.pitch_frequency_rad_s", s.pitch_frequency_rad_s)?;
+        check_finite("structure.cg_offset", s.cg_offset)?;
+        check_finite("structure.elastic_axis", s.elastic_axis)?;
+        check_positive("structure.radius_of_gyration", s.radius_of_gyration)?;
+        let mu_e = s.total_mass_kg / s.airfoil_mass_kg;
+        let det = mu_e * s.radius_of_gyration.powi(2) - s.cg_offset.powi(2);
+        if det <= 0.0 {
+            return Err(Error::invalid(
+                "structure",
+                format!(
+                    "the mass matrix [[mu_e, x_t], [x_t, r_t^2]] is not positive definite \
+                     (mu_e r_t^2 - x_t^2 = {det:.4} <= 0): reduce cg_offset or increase \
+                     radius_of_gyration"
+                ),
+            ));
+        }
+        for i in 0..2 {
+            for j in 0..2 {
+                check_finite(&format!("structure.damping[{i}][{j}]"), s.damping[i][j])?;
+            }
+        }
+        check_finite("structure.preset_deg", s.preset_deg)?;
+        if s.preset_deg.abs() >= 90.0 {
+            return Err(Error::invalid(
+                "structure.preset_deg",
+                "must be within (-90, 90) deg",
+            ));
+        }
+        s.pitch_spring.validate("structure.pitch_spring")?;
+        s.plunge_spring.validate("structure.plunge_spring")?;
+        check_positive("flow.density_kg_m3", self.flow.density_kg_m3)?;
+        check_positive("flow.speed_of_sound_m_s", self.flow.speed_of_sound_m_s)?;
+        self.aero
+            .beddoes_leishman
+            .validate("aero.beddoes_leishman")?;
+        let sim = &self.simulation;
+        check_positive("simulation.duration_s", sim.duration_s)?;
+        check_positive("simulation.dt_s", sim.dt_s)?;
+        if sim.dt_s > sim.duration_s {
+            return Err(Error::invalid(
+                "simulation.dt_s",
+                "must not exceed simulation.duration_s",
+            ));
+        }
+        if sim.duration_s / sim.dt_s > 1e8 {
+            return Err(Error::invalid(
+                "simulation.dt_s",
+                "more than 1e8 steps requested; increase dt_s or reduce duration_s",
+            ));
+        }
+        if sim.output_every == 0 {
+            return Err(Error::invalid("simulation.output_every", "must be >= 1"));
+        }
+        if !(sim.settle_fraction > 0.0 && sim.settle_fraction <= 1.0) {
+            return Err(Error::invalid(
+                "simulation.settle_fraction",
+                format!("must be in (0, 1], got {}", sim.settle_fraction),
+            ));
+        }
+        let ini = &sim.initial;
+        check_finite("simulation.initial.pitch_deg", ini.pitch_deg)?;
+        check_finite("simulation.initial.plunge_mm", ini.plunge_mm)?;
+        check_finite("simulation.initial.pitch_rate_deg_s", ini.pitch_rate_deg_s)?;
+        check_finite("simulation.initial.plunge_rate_mm_s", ini.plunge_rate_mm_s)?;
+        let f = &self.flutter;
+        check_positive("flutter.speed_min_m_s", f.speed_min_m_s)?;
+        check_positive("flutter.speed_step_m_s", f.speed_step_m_s)?;
+        check_positive("flutter.tolerance_m_s", f.tolerance_m_s)?;
+        check_positive("flutter.kink_tolerance_m_s", f.kink_tolerance_m_s)?;
+        check_finite("flutter.speed_max_m_s", f.speed_max_m_s)?;
+        if f.speed_max_m_s <= f.speed_min_m_s {
+            return Err(Error::invalid(
+                "flutter.speed_max_m_s",
+                "must be greater than flutter.speed_min_m_s",
+            ));
+        }
+        if f.speed_max_m_s >= 0.7 * self.flow.speed_of_sound_m_s {
+            return Err(Error::invalid(
+                "flutter.speed_max_m_s",
+                "must stay below Mach 0.7 (the BL indicial model is subsonic)",
+            ));
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn embedded_case_parses_and_round_trips() {
+        let c = Case::dos_santos_2017();
+        let again = Case::from_toml_str(&c.to_toml_string()).unwrap();
+        assert_eq!(c, again);
+    }
+
+    #[test]
+    fn unknown_keys_and_bad_values_name_the_field() {
+        let base = DOS_SANTOS_2017_TOML;
+        let e = Case::from_toml_str(&base.replace("chord_m = 0.25", "chord_m = 0.25\nchrod = 1"))
+            .unwrap_err();
+        assert!(e.to_string().contains("chrod"), "{e}");
+        let e =
+            Case::from_toml_str(&base.replace("airfoil_mass_kg = 1.5", "airfoil_mass_kg = -1.5"))
+                .unwrap_err();
+        assert!(e.to_string().contains("structure.airfoil_mass_kg"), "{e}");
+        let e = Case::from_toml_str(&base.replace("density_kg_m3 = 1.079", "density_kg_m3 = nan"))
+            .unwrap_err();
+        assert!(e.to_string().contains("flow.density_kg_m3"), "{e}");
+        let e =
+            Case::from_toml_str(&base.replace("cg_offset = 0.66", "cg_offset = 1.3")).unwrap_err();
+        assert!(e.to_string().contains("positive definite"), "{e}");
+        let e = Case::from_toml_str(&base.replace("chord_m = 0.25\n", "")).unwrap_err();
+        assert!(e.to_string().contains("chord_m"), "{e}");
+    }
+}

@@ -1,0 +1,118 @@
+//! Coupling of the typical section and an aerodynamic model: the state layout and the
+//! right-hand side of the aeroelastic system.
+//!
+//! State vector (dimensionless structure, time in seconds):
+//!
+//! | index | state | unit |
+//! |---|---|---|
+//! | 0 | `hb = h/b`, plunge (positive down) | – |
+//! | 1 | `tb`, structural pitch (from the preset) | rad |
+//! | 2 | `hb'` | 1/s |
+//! | 3 | `tb'` | rad/s |
+//! | 4.. | aerodynamic states `x1..xN` | model-specific |
+//!
+//! Kinematics (Eq. 2–3): `alpha = tb + theta_p + atan(L hb' / U)` with `L` the plunge length
+//! scale of convention A1, and `q = tb' c / U`.
+
+use crate::aero::{AeroDiagnostics, AeroInput, AeroLoads, AeroModel, Branch};
+use crate::structure::Section;
+
+/// Number of structural states.
+pub const N_STRUCT: usize = 4;
+/// Largest total number of states.
+pub const MAX_STATES: usize = N_STRUCT + crate::aero::MAX_AERO_STATES;
+/// Fixed-size state vector (only the first [`System::n_states`] entries are used).
+pub type StateVec = [f64; MAX_STATES];
+
+/// Everything the right-hand side computes at one instant.
+#[derive(Debug, Clone, Copy)]
+pub struct Eval {
+    /// Aerodynamic coefficients.
+    pub loads: AeroLoads,
+    /// Motion seen by the aerodynamic model (with `alpha'` from the state derivative).
+    pub input: AeroInput,
+}
+
+/// The aeroelastic system at one airspeed and preset angle.
+#[derive(Debug, Clone)]
+pub struct System<A: AeroModel> {
+    /// The structure.
+    pub section: Section,
+    /// The aerodynamic model, prepared for [`System::speed`].
+    pub aero: A,
+    /// Airspeed U (m/s).
+    pub speed: f64,
+    /// Preset angle `theta_p` (rad).
+    pub preset: f64,
+    /// Length `L` (m) with `h = L hb` in the kinematics and in reported plunge (convention A1).
+    pub plunge_length: f64,
+}
+
+impl<A: AeroModel> System<A> {
+    /// Total number of states.
+    pub fn n_states(&self) -> usize {
+        N_STRUCT + self.aero.n_states()
+    }
+
+    /// Angle of attack (rad) and dimensionless pitch rate from the structural state, Eq. 2–3.
+    #[inline]
+    pub fn kinematics(&self, y: &[f64]) -> (f64, f64) {
+        let alpha = y[1] + self.preset + (self.plunge_length * y[2] / self.speed).atan();
+        let q = y[3] * self.section.chord / self.speed;
+        (alpha, q)
+    }
+
+    /// Right-hand side `y' = f(y)` with the discrete mode frozen; writes `dy` (first
+    /// [`System::n_states`] entries) and returns the loads and motion.
+    #[inline]
+    pub fn rhs(&self, y: &StateVec, mode: &A::Mode, branch: Branch, dy: &mut StateVec) -> Eval {
+        let (alpha, q) = self.kinematics(y);
+        let x = &y[N_STRUCT..];
+        let loads = self.aero.loads(x, alpha, q, mode, branch);
+        let acc =
+            self.section
+                .accelerations(y[0], y[1], y[2], y[3], loads.cl, loads.cm_ea, self.speed);
+        dy[0] = y[2];
+        dy[1] = y[3];
+        dy[2] = acc[0];
+        dy[3] = acc[1];
+        let r = self.plunge_length * y[2] / self.speed;
+        let alpha_dot = y[3] + self.plunge_length * acc[0] / self.speed / (1.0 + r * r);
+        let input = AeroInput {
+            alpha,
+            q,
+            alpha_dot,
+        };
+        self.aero
+            .derivatives(x, &input, mode, branch, &mut dy[N_STRUCT..]);
+        Eval { loads, input }
+    }
+
+    /// Diagonal of the linear decay part of `f` (zero for the structure), 1/s.
+    pub fn stiff_diagonal(&self, mode: &A::Mode, l: &mut StateVec) {
+        l[..N_STRUCT].fill(0.0);
+        self.aero.stiff_diagonal(mode, &mut l[N_STRUCT..]);
+    }
+
+    /// State at rest at the given structural displacement and rates, with the aerodynamic
+    /// states settled at the resulting incidence (the airfoil held in the flow, then released).
+    pub fn initial_state(&self, hb: f64, tb: f64, hbd: f64, tbd: f64) -> (StateVec, A::Mode) {
+        let mut y = [0.0; MAX_STATES];
+        y[0] = hb;
+        y[1] = tb;
+        let mode = self.aero.steady(tb + self.preset, &mut y[N_STRUCT..]);
+        y[2] = hbd;
+        y[3] = tbd;
+        (y, mode)
+    }
+
+    /// Aerodynamic diagnostics at state `y`.
+    pub fn diagnostics(&self, y: &StateVec, mode: &A::Mode, input: &AeroInput) -> AeroDiagnostics {
+        self.aero.diagnostics(&y[N_STRUCT..], input, mode)
+    }
+
+    /// Reduced velocity `U / (b w_t)` of this system.
+    pub fn reduced_velocity(&self) -> f64 {
+        self.speed / (self.section.semichord() * self.section.omega_pitch)
+    }
+}
