@@ -76,19 +76,19 @@ struct SimulateArgs {
     #[command(flatten)]
     common: Common,
     /// Airspeed U (m/s).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     speed: Option<f64>,
     /// Reduced velocity U / (b w_t).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     reduced_velocity: Option<f64>,
     /// Preset angle (deg); default: the case's preset.
     #[arg(long, allow_negative_numbers = true)]
     preset: Option<f64>,
     /// Duration (s); default: the case's.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     duration: Option<f64>,
     /// Time step (s); default: the case's.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     dt: Option<f64>,
     /// Write timeseries.csv and summary.json into this folder.
     #[arg(long)]
@@ -101,10 +101,10 @@ struct StabilityArgs {
     #[command(flatten)]
     common: Common,
     /// Airspeed U (m/s).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     speed: Option<f64>,
     /// Reduced velocity U / (b w_t).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     reduced_velocity: Option<f64>,
     /// Preset angle (deg); default: the case's preset.
     #[arg(long, allow_negative_numbers = true)]

@@ -57,5 +57,26 @@ fn main() -> Result<(), stallflutter::Error> {
             }
         }
     }
+    println!();
+    println!("| A7 speed of sound (m/s) | x_ac | U_F bl (m/s) | f_F (Hz) |");
+    println!("|---|---|---|---|");
+    for (a, xac) in [
+        (330.0, 0.25),
+        (340.0, 0.25),
+        (343.0, 0.25),
+        (347.0, 0.25),
+        (340.0, 0.24),
+        (340.0, 0.26),
+    ] {
+        let mut case = Case::dos_santos_2017();
+        case.flow.speed_of_sound_m_s = a;
+        case.aero.beddoes_leishman.x_ac = xac;
+        let r = Model::new(&case)?.flutter(0.0)?;
+        println!(
+            "| {a} | {xac} | {:.4} | {:.4} |",
+            r.speed_m_s().unwrap_or(f64::NAN),
+            r.frequency_hz().unwrap_or(f64::NAN)
+        );
+    }
     Ok(())
 }

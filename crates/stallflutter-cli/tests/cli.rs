@@ -1,0 +1,228 @@
+//! End-to-end tests of the `stallflutter` binary: JSON contracts, output files, exit codes.
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_stallflutter"))
+}
+
+fn run(args: &[&str]) -> Output {
+    bin().args(args).output().expect("binary runs")
+}
+
+fn tmpdir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("stallflutter-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn json(out: &Output) -> serde_json::Value {
+    assert!(
+        out.status.success(),
+        "stderr: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("stdout is one JSON object")
+}
+
+#[test]
+fn flutter_json_has_the_documented_keys_and_consistent_reduced_velocity() {
+    let v = json(&run(&["flutter", "--json", "--preset", "0"]));
+    let r = &v["results"][0];
+    let u = r["flutter_speed_m_s"].as_f64().unwrap();
+    let vr = r["reduced_velocity"].as_f64().unwrap();
+    assert_eq!(r["preset_deg"].as_f64(), Some(0.0));
+    assert!(r["frequency_hz"].as_f64().unwrap() > 0.0);
+    // reduced velocity = U / (b w_t) with b = 0.125 m, w_t = 24.85 rad/s (Table 1), to 1e-12.
+    assert!((vr - u / (0.125 * 24.85)).abs() < 1e-12);
+}
+
+#[test]
+fn simulate_json_and_out_files() {
+    let dir = tmpdir("sim");
+    let out = run(&[
+        "simulate",
+        "--speed",
+        "15.5",
+        "--duration",
+        "4",
+        "--json",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    let v = json(&out);
+    for k in [
+        "speed_m_s",
+        "reduced_velocity",
+        "preset_deg",
+        "dt_s",
+        "response",
+        "pitch_pp_deg",
+        "plunge_pp_mm",
+        "pitch_mean_deg",
+        "frequency_hz",
+    ] {
+        assert!(v.get(k).is_some(), "missing key {k}");
+    }
+    let csv = std::fs::read_to_string(dir.join("timeseries.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header = lines.next().unwrap();
+    assert!(header.starts_with("t_s,plunge_hb,plunge_mm,pitch_deg"));
+    // 4 s at dt = 1 ms: 4001 rows (t = 0 included), no NaN anywhere.
+    assert_eq!(lines.clone().count(), 4001);
+    assert!(!csv.contains("NaN") && !csv.contains("inf"));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary, v);
+}
+
+#[test]
+fn reduced_velocity_selects_the_same_airspeed() {
+    let a = json(&run(&[
+        "simulate",
+        "--speed",
+        "12.425",
+        "--duration",
+        "2",
+        "--json",
+    ]));
+    // 12.425 m/s / (0.125 m * 24.85 rad/s) = 4.0 exactly.
+    let b = json(&run(&[
+        "simulate",
+        "--reduced-velocity",
+        "4",
+        "--duration",
+        "2",
+        "--json",
+    ]));
+    assert!((b["speed_m_s"].as_f64().unwrap() - 12.425).abs() < 1e-12);
+    assert_eq!(a["pitch_pp_deg"], b["pitch_pp_deg"]);
+}
+
+#[test]
+fn case_show_round_trips_through_a_file() {
+    let out = run(&["case", "show"]);
+    assert!(out.status.success());
+    let dir = tmpdir("show");
+    let path = dir.join("case.toml");
+    std::fs::write(&path, &out.stdout).unwrap();
+    let from_file = json(&run(&["flutter", path.to_str().unwrap(), "--json"]));
+    let embedded = json(&run(&["flutter", "--json"]));
+    assert_eq!(from_file, embedded);
+}
+
+fn assert_user_error(args: &[&str], needle: &str) {
+    let out = run(args);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "args {args:?}: stderr {err}");
+    assert!(
+        err.contains(needle),
+        "args {args:?}: expected `{needle}` in: {err}"
+    );
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+fn write_case(name: &str, from: &str, to: &str) -> PathBuf {
+    let text = stallflutter::case::DOS_SANTOS_2017_TOML;
+    assert!(
+        text.contains(from),
+        "fixture: `{from}` not in the embedded case"
+    );
+    let dir = tmpdir(name);
+    let p = dir.join("case.toml");
+    std::fs::write(&p, text.replace(from, to)).unwrap();
+    p
+}
+
+#[test]
+fn bad_input_exits_2_with_a_message_naming_the_field() {
+    assert_user_error(&["simulate", "--speed", "0"], "--speed must be > 0");
+    assert_user_error(&["simulate", "--speed", "-3"], "--speed must be > 0");
+    assert_user_error(&["simulate", "--speed", "NaN"], "--speed must be > 0");
+    assert_user_error(&["simulate", "--speed", "15", "--dt", "0"], "--dt");
+    assert_user_error(&["simulate"], "required");
+    assert_user_error(&["flutter", "--aero", "xfoil"], "unknown model");
+    assert_user_error(
+        &["flutter", "/nonexistent/case.toml"],
+        "cannot read case file",
+    );
+    let cases = [
+        (
+            "mass",
+            "airfoil_mass_kg = 1.5",
+            "airfoil_mass_kg = -1.5",
+            "structure.airfoil_mass_kg",
+        ),
+        (
+            "inertia",
+            "radius_of_gyration = 0.7303",
+            "radius_of_gyration = 0.0",
+            "structure.radius_of_gyration",
+        ),
+        (
+            "pd",
+            "cg_offset = 0.66",
+            "cg_offset = 2.0",
+            "positive definite",
+        ),
+        (
+            "nan",
+            "density_kg_m3 = 1.079",
+            "density_kg_m3 = nan",
+            "flow.density_kg_m3",
+        ),
+        (
+            "unknown",
+            "chord_m = 0.25",
+            "chord_m = 0.25\nspan_m = 0.6",
+            "span_m",
+        ),
+        ("missing", "chord_m = 0.25\n", "", "chord_m"),
+        ("malformed", "[flow]", "[flow", "case file"),
+        (
+            "law",
+            "coefficients = [1.0, 0.0, 4.410919540229885]",
+            "coefficients = []",
+            "structure.pitch_spring",
+        ),
+        (
+            "bl",
+            "cn1 = 1.45",
+            "cn1 = -1.45",
+            "aero.beddoes_leishman.cn1",
+        ),
+    ];
+    for (name, from, to, needle) in cases {
+        let p = write_case(name, from, to);
+        assert_user_error(&["flutter", p.to_str().unwrap()], needle);
+    }
+}
+
+#[test]
+fn a_diverging_run_is_reported_and_writes_no_nan() {
+    // A soft linear pitch spring with no damping flutters without bound under linear aero.
+    let p = write_case(
+        "div",
+        "coefficients = [1.0, 0.0, 4.410919540229885]",
+        "coefficients = [1.0]",
+    );
+    let dir = tmpdir("divout");
+    let v = json(&run(&[
+        "simulate",
+        p.to_str().unwrap(),
+        "--aero",
+        "bl-attached",
+        "--speed",
+        "25",
+        "--duration",
+        "30",
+        "--json",
+        "--out",
+        dir.to_str().unwrap(),
+    ]));
+    assert_eq!(v["response"], "diverging");
+    assert!(v["simulated_s"].as_f64().unwrap() < 30.0);
+    let csv = std::fs::read_to_string(dir.join("timeseries.csv")).unwrap();
+    assert!(!csv.to_lowercase().contains("nan") && !csv.contains("inf"));
+}
