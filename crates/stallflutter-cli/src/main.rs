@@ -4,7 +4,6 @@ use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand};
 use serde_json::json;
 use stallflutter::integrate::Simulation;
-use stallflutter::stability::Flutter;
 use stallflutter::{AeroKind, Case, Model};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -227,25 +226,9 @@ fn flutter(a: FlutterArgs) -> Result<()> {
     for p in presets {
         let p = check_preset(p)?;
         let r = model.flutter(p)?;
-        let (status, note) = match &r.outcome {
-            Flutter::Flutter { .. } => ("flutter", String::new()),
-            Flutter::NonSmooth { reasons, .. } => ("non-smooth", reasons.join("; ")),
-            Flutter::None { speed_max_m_s } => (
-                "none",
-                format!("no complex pair crosses below {speed_max_m_s} m/s"),
-            ),
-        };
-        results.push(json!({
-            "preset_deg": p,
-            "aero": r.aero,
-            "status": status,
-            "flutter_speed_m_s": r.speed_m_s(),
-            "reduced_velocity": r.reduced_velocity(),
-            "frequency_hz": r.frequency_hz(),
-            "note": note,
-            "detail": r.outcome,
-        }));
-        rows.push((p, r, status, note));
+        let rec = r.record();
+        results.push(serde_json::to_value(&rec)?);
+        rows.push(rec);
     }
     if a.common.json {
         println!(
@@ -262,8 +245,9 @@ fn flutter(a: FlutterArgs) -> Result<()> {
         "{:>10}  {:>12}  {:>10}  {:>10}  status",
         "preset deg", "U_F (m/s)", "U/(b w_t)", "f_F (Hz)"
     );
-    for (p, r, status, note) in rows {
-        match (r.speed_m_s(), r.reduced_velocity(), r.frequency_hz()) {
+    for r in rows {
+        let (p, status, note) = (r.preset_deg, r.status, &r.note);
+        match (r.flutter_speed_m_s, r.reduced_velocity, r.frequency_hz) {
             (Some(u), Some(v), Some(f)) => {
                 println!("{p:>10.2}  {u:>12.4}  {v:>10.4}  {f:>10.4}  {status}")
             }
@@ -300,29 +284,8 @@ fn simulate(a: SimulateArgs) -> Result<()> {
         )));
     }
     let sim = model.simulate(speed, preset, &opt)?;
+    let summary = serde_json::to_value(model.simulation_record(speed, preset, &opt, &sim))?;
     let s = &sim.summary;
-    let summary = json!({
-        "speed_m_s": speed,
-        "reduced_velocity": speed / model.b_omega_pitch(),
-        "preset_deg": preset,
-        "aero": model.aero_kind().as_str(),
-        "dt_s": opt.dt,
-        "duration_s": opt.duration,
-        "simulated_s": sim.steps as f64 * opt.dt,
-        "response": s.response.as_str(),
-        "pitch_pp_deg": s.pitch_pp_deg,
-        "pitch_mean_deg": s.pitch_mean_deg,
-        "pitch_max_deg": s.pitch_max_deg,
-        "pitch_min_deg": s.pitch_min_deg,
-        "plunge_pp_mm": s.plunge_pp_mm,
-        "plunge_mean_mm": s.plunge_mean_mm,
-        "plunge_max_mm": s.plunge_max_mm,
-        "plunge_min_mm": s.plunge_min_mm,
-        "frequency_hz": s.frequency_hz,
-        "growth_rate_per_s": s.growth_rate_per_s,
-        "cycles": s.cycles,
-        "window_s": s.window_s,
-    });
     if let Some(dir) = &a.out {
         write_outputs(dir, &sim, &summary)?;
     }

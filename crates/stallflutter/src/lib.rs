@@ -63,7 +63,95 @@ pub struct FlutterReport {
     pub b_omega_pitch_m_s: f64,
 }
 
+/// The flat, documented record of one flutter search (the CLI's and Python's JSON result).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FlutterRecord {
+    /// Preset angle (deg).
+    pub preset_deg: f64,
+    /// Aerodynamic model.
+    pub aero: &'static str,
+    /// `flutter`, `non-smooth` or `none`.
+    pub status: &'static str,
+    /// Flutter speed (m/s); `None` unless `status == "flutter"`.
+    pub flutter_speed_m_s: Option<f64>,
+    /// Reduced flutter velocity `U / (b w_t)`.
+    pub reduced_velocity: Option<f64>,
+    /// Flutter frequency (Hz).
+    pub frequency_hz: Option<f64>,
+    /// Explanation for `non-smooth` and `none`.
+    pub note: String,
+    /// The full outcome.
+    pub detail: Flutter,
+}
+
+/// The flat, documented summary of one simulation (the CLI's and Python's JSON summary).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SimulationRecord {
+    /// Airspeed (m/s).
+    pub speed_m_s: f64,
+    /// Reduced velocity `U / (b w_t)`.
+    pub reduced_velocity: f64,
+    /// Preset (deg).
+    pub preset_deg: f64,
+    /// Aerodynamic model.
+    pub aero: &'static str,
+    /// Time step (s).
+    pub dt_s: f64,
+    /// Requested duration (s).
+    pub duration_s: f64,
+    /// Simulated time (s); shorter than `duration_s` if the run diverged.
+    pub simulated_s: f64,
+    /// Response class.
+    pub response: &'static str,
+    /// Peak-to-peak structural pitch (deg).
+    pub pitch_pp_deg: f64,
+    /// Mean structural pitch (deg).
+    pub pitch_mean_deg: f64,
+    /// Maximum structural pitch (deg).
+    pub pitch_max_deg: f64,
+    /// Minimum structural pitch (deg).
+    pub pitch_min_deg: f64,
+    /// Peak-to-peak plunge (mm).
+    pub plunge_pp_mm: f64,
+    /// Mean plunge (mm).
+    pub plunge_mean_mm: f64,
+    /// Maximum plunge (mm).
+    pub plunge_max_mm: f64,
+    /// Minimum plunge (mm).
+    pub plunge_min_mm: f64,
+    /// Dominant frequency (Hz).
+    pub frequency_hz: Option<f64>,
+    /// Envelope growth rate (1/s).
+    pub growth_rate_per_s: Option<f64>,
+    /// Cycles in the summary window.
+    pub cycles: usize,
+    /// Summary window (s).
+    pub window_s: [f64; 2],
+}
+
 impl FlutterReport {
+    /// The flat record of this report.
+    pub fn record(&self) -> FlutterRecord {
+        let (status, note) = match &self.outcome {
+            Flutter::Flutter { .. } => ("flutter", String::new()),
+            Flutter::NonSmooth { reasons, .. } => ("non-smooth", reasons.join("; ")),
+            Flutter::None { speed_max_m_s } => (
+                "none",
+                format!("no complex pair crosses below {speed_max_m_s} m/s"),
+            ),
+        };
+        FlutterRecord {
+            preset_deg: self.preset_deg,
+            aero: self.aero,
+            status,
+            flutter_speed_m_s: self.speed_m_s(),
+            reduced_velocity: self.reduced_velocity(),
+            frequency_hz: self.frequency_hz(),
+            note,
+            detail: self.outcome.clone(),
+        }
+    }
+
     /// Flutter speed (m/s) if the crossing is smooth.
     pub fn speed_m_s(&self) -> Option<f64> {
         match self.outcome {
@@ -278,6 +366,39 @@ impl Model {
         }
         let sys = self.system(speed, preset_deg)?;
         Ok(integrate::simulate(&sys, opt))
+    }
+
+    /// The flat summary record of a simulation run by this model.
+    pub fn simulation_record(
+        &self,
+        speed: f64,
+        preset_deg: f64,
+        opt: &SimOptions,
+        sim: &Simulation,
+    ) -> SimulationRecord {
+        let s = &sim.summary;
+        SimulationRecord {
+            speed_m_s: speed,
+            reduced_velocity: speed / self.b_omega_pitch(),
+            preset_deg,
+            aero: self.kind.as_str(),
+            dt_s: opt.dt,
+            duration_s: opt.duration,
+            simulated_s: sim.steps as f64 * opt.dt,
+            response: s.response.as_str(),
+            pitch_pp_deg: s.pitch_pp_deg,
+            pitch_mean_deg: s.pitch_mean_deg,
+            pitch_max_deg: s.pitch_max_deg,
+            pitch_min_deg: s.pitch_min_deg,
+            plunge_pp_mm: s.plunge_pp_mm,
+            plunge_mean_mm: s.plunge_mean_mm,
+            plunge_max_mm: s.plunge_max_mm,
+            plunge_min_mm: s.plunge_min_mm,
+            frequency_hz: s.frequency_hz,
+            growth_rate_per_s: s.growth_rate_per_s,
+            cycles: s.cycles,
+            window_s: s.window_s,
+        }
     }
 
     /// Linear stability at the static equilibrium.

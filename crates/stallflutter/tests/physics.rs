@@ -370,6 +370,7 @@ fn full_bl_quasi_static_ramp_follows_kirchhoff_curve_and_sheds_vortex_at_cn1() {
     let mut worst = 0.0f64;
     let mut onset: Option<(f64, f64, f64)> = None; // (alpha at switch, x9 there, x9 before)
     let mut prev_x9 = x[8];
+    let mut shedding_steps = 0;
     for k in 0..nsteps {
         let t = k as f64 * dt;
         let half = bl.advance(&mode, 0.5 * dt);
@@ -395,9 +396,22 @@ fn full_bl_quasi_static_ramp_follows_kirchhoff_curve_and_sheds_vortex_at_cn1() {
         ramp_states(&l, rate, tn, &mut x);
         let inp = input_at(tn);
         // Trait contract: the mode at the start of the step and the step just taken.
+        let tau_before = mode.tau_v;
+        let was_shedding = mode.phase == FlowPhase::VortexShedding;
         bl.update_mode(&x, &inp, &mut mode, dt);
         let d = bl.diagnostics(&x, &inp, &mode);
         assert_eq!(d.cn_prime, x[8]);
+        if was_shedding {
+            // |alpha| keeps growing and |Cn'| > Cn1: still shedding, and the vortex counter
+            // advances at tau_v' = 2U/c (spec 2.2): (2U/c) dt per step, relative 1e-9.
+            assert_eq!(mode.phase, FlowPhase::VortexShedding);
+            assert!(
+                rel(d.tau_v - tau_before, r.w * dt) < 1e-9,
+                "tau_v step {}",
+                d.tau_v - tau_before
+            );
+            shedding_steps += 1;
+        }
         let a_deg = inp.alpha.to_degrees();
         if onset.is_none() && mode.phase == FlowPhase::VortexShedding {
             onset = Some((a_deg, x[8], prev_x9));
@@ -418,6 +432,8 @@ fn full_bl_quasi_static_ramp_follows_kirchhoff_curve_and_sheds_vortex_at_cn1() {
         prev_x9 = x[8];
     }
     assert!(checked > 1000, "only {checked} points checked");
+    // Ramp from ~13.44 to 25 deg at 0.5 deg/s is ~23 s of shedding (2.3e5 steps).
+    assert!(shedding_steps > 100_000, "{shedding_steps} shedding steps");
     eprintln!("ramp: worst relative Cn deviation from the static curve {worst:.2e}");
 
     let (a_on, x9_on, x9_prev) = onset.expect("vortex shedding must start during the ramp");
@@ -1070,6 +1086,10 @@ fn a5_tau_v_reset_and_alpha_rate_act_only_in_stall() {
     // Different beyond roundoff: some sample differs by more than 1e-6 (deg, mm or coefficient).
     assert!(d1 > 1e-6, "tau_v_reset has no effect in stall ({d1})");
     assert!(d2 > 1e-6, "alpha_rate has no effect in stall ({d2})");
+    // The settled (summary-window) response differs too: pitch peak-to-peak, beyond 1e-6 deg.
+    let pp0 = s0.summary.pitch_pp_deg;
+    assert!((s1.summary.pitch_pp_deg - pp0).abs() > 1e-6);
+    assert!((s2.summary.pitch_pp_deg - pp0).abs() > 1e-6);
 
     // Never stalled: 13 m/s, preset 0.
     let s0 = sim(&base, 13.0, 0.0, 1.0, 20.0);
@@ -1130,6 +1150,10 @@ fn a6_lift_tangential_sign_changes_cl_by_two_ct_sin_alpha_only() {
 // Extra: the vortex counter advances at the spec's rate tau_v' = 2U/c.
 // ---------------------------------------------------------------------------------------------
 
+/// The aero model alone advances `tau_v` correctly when driven per the `AeroModel` contract
+/// (checked in the ramp test above); this checks the coupled time integration does too.
+/// `integrate::simulate_from` passes the already-advanced mode (`advance(&mode, h)`) to
+/// `update_mode(.., h)`, which advances it again.
 #[test]
 fn vortex_counter_advances_at_two_u_over_c_in_a_simulation() {
     let model = Model::new(&Case::dos_santos_2017()).unwrap();
