@@ -4,9 +4,14 @@ use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand};
 use serde_json::json;
 use stallflutter::integrate::Simulation;
+use stallflutter::sweep::{speed_range, BranchKind, SweepOptions};
 use stallflutter::{AeroKind, Case, Model};
+use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+
+mod plots;
+mod reproduce;
 
 #[derive(Parser)]
 #[command(
@@ -30,6 +35,10 @@ enum Command {
     Simulate(SimulateArgs),
     /// Static equilibrium and eigenvalues (modal frequencies, damping ratios) at one airspeed.
     Stability(StabilityArgs),
+    /// Bifurcation diagram: settled response vs airspeed for each preset (up, down, fresh branches).
+    Sweep(SweepArgs),
+    /// Regenerate every analysis of dos Santos et al. (2017): figures, CSV, summary.json, report.html.
+    Reproduce(ReproduceArgs),
     /// Case files.
     Case {
         #[command(subcommand)]
@@ -110,6 +119,71 @@ struct StabilityArgs {
     preset: Option<f64>,
 }
 
+#[derive(Args)]
+struct SweepArgs {
+    #[command(flatten)]
+    common: Common,
+    /// Airspeeds A:B:STEP (m/s), inclusive.
+    #[arg(long, value_parser = parse_range)]
+    speeds: (f64, f64, f64),
+    /// Preset angle(s) in degrees (repeatable); default: the case's preset.
+    #[arg(long = "preset", allow_negative_numbers = true)]
+    presets: Vec<f64>,
+    /// Branches to run, comma-separated (up, down, fresh).
+    #[arg(long, value_delimiter = ',', default_value = "up,down,fresh", value_parser = parse_branch)]
+    branches: Vec<BranchKind>,
+    /// Simulated duration per point (s); default: the case's.
+    #[arg(long, allow_negative_numbers = true)]
+    duration: Option<f64>,
+    /// Write bifurcation.csv and bifurcation.svg/.png into this folder.
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+#[derive(Args)]
+struct ReproduceArgs {
+    /// Output folder.
+    #[arg(long, default_value = "reproduce-out")]
+    out: PathBuf,
+    /// Airspeed step of the bifurcation diagrams (m/s).
+    #[arg(long, default_value_t = 0.25)]
+    speed_step: f64,
+    /// Simulated duration per run (s).
+    #[arg(long, default_value_t = 20.0)]
+    duration: f64,
+    /// Print summary.json on stdout.
+    #[arg(long)]
+    json: bool,
+}
+
+fn parse_range(s: &str) -> std::result::Result<(f64, f64, f64), String> {
+    let parts: Vec<&str> = s.split(':').collect();
+    if parts.len() != 3 {
+        return Err(format!("expected A:B:STEP, got `{s}`"));
+    }
+    let v: Vec<f64> = parts
+        .iter()
+        .map(|p| p.trim().parse::<f64>().map_err(|e| format!("`{p}`: {e}")))
+        .collect::<std::result::Result<_, _>>()?;
+    let (a, b, st) = (v[0], v[1], v[2]);
+    if !(a.is_finite() && b.is_finite() && st.is_finite()) || a <= 0.0 || b < a || st <= 0.0 {
+        return Err(format!("need 0 < A <= B and STEP > 0, got `{s}`"));
+    }
+    if (b - a) / st > 100_000.0 {
+        return Err("more than 100000 airspeeds".into());
+    }
+    Ok((a, b, st))
+}
+
+fn parse_branch(s: &str) -> std::result::Result<BranchKind, String> {
+    match s.trim() {
+        "up" => Ok(BranchKind::Up),
+        "down" => Ok(BranchKind::Down),
+        "fresh" => Ok(BranchKind::Fresh),
+        o => Err(format!("unknown branch `{o}` (expected up, down or fresh)")),
+    }
+}
+
 fn parse_aero(s: &str) -> std::result::Result<AeroKind, String> {
     s.parse::<AeroKind>().map_err(|e| e.to_string())
 }
@@ -153,6 +227,8 @@ fn run(cli: Cli) -> Result<()> {
         Command::Flutter(a) => flutter(a),
         Command::Simulate(a) => simulate(a),
         Command::Stability(a) => stability(a),
+        Command::Sweep(a) => sweep_cmd(a),
+        Command::Reproduce(a) => reproduce_cmd(a),
         Command::Case { command } => match command {
             CaseCommand::Show => {
                 print!("{}", stallflutter::case::DOS_SANTOS_2017_TOML);
@@ -430,5 +506,167 @@ fn stability(a: StabilityArgs) -> Result<()> {
             .collect::<Vec<_>>()
             .join(", ")
     );
+    Ok(())
+}
+
+fn sweep_cmd(a: SweepArgs) -> Result<()> {
+    let model = model(&a.common)?;
+    let (lo, hi, step) = a.speeds;
+    let presets = if a.presets.is_empty() {
+        vec![model.case().structure.preset_deg]
+    } else {
+        a.presets.clone()
+    };
+    for &p in &presets {
+        check_preset(p)?;
+    }
+    model.system(hi, presets[0])?;
+    let mut sim = model.sim_options();
+    if let Some(d) = a.duration {
+        if !(d.is_finite() && d > sim.dt) {
+            return Err(user(format!(
+                "--duration must be > dt ({} s), got {d}",
+                sim.dt
+            )));
+        }
+        sim.duration = d;
+    }
+    let speeds = speed_range(lo, hi, step);
+    let opt = SweepOptions {
+        speeds: speeds.clone(),
+        presets: presets.clone(),
+        branches: a.branches.clone(),
+        sim,
+    };
+    let n_fresh = a
+        .branches
+        .iter()
+        .filter(|b| **b == BranchKind::Fresh)
+        .count();
+    let n = (speeds.len() * presets.len() * (a.branches.len() - n_fresh + n_fresh)) as u64;
+    let pb = reproduce::progress(n, "sweep", std::io::stderr().is_terminal());
+    let done = std::sync::atomic::AtomicU64::new(0);
+    let tick = || {
+        let k = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+        pb.set_position(k);
+    };
+    let rows = stallflutter::sweep::sweep(&model, &opt, &tick)?;
+    pb.finish_and_clear();
+    if let Some(dir) = &a.out {
+        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+        reproduce::write_bifurcation_csv(&dir.join("bifurcation.csv"), &rows)?;
+        let mut panels = Vec::new();
+        for &p in &presets {
+            panels.extend(reproduce::bifurcation_panels(
+                &rows,
+                p,
+                &format!(" ({})", model.aero_kind().as_str()),
+            ));
+        }
+        plots::save(&dir.join("bifurcation"), &panels, 2)?;
+    }
+    if a.common.json {
+        let pts: Vec<serde_json::Value> = rows
+            .iter()
+            .map(|p| {
+                json!({
+                    "preset_deg": p.preset_deg, "speed_m_s": p.speed_m_s, "branch": p.branch.as_str(),
+                    "pitch_max_deg": p.pitch_max_deg, "pitch_min_deg": p.pitch_min_deg,
+                    "plunge_max_mm": p.plunge_max_mm, "plunge_min_mm": p.plunge_min_mm,
+                    "frequency_hz": p.frequency_hz, "response": p.response.as_str(),
+                })
+            })
+            .collect();
+        println!(
+            "{}",
+            serde_json::to_string_pretty(
+                &json!({"aero": model.aero_kind().as_str(), "points": pts})
+            )?
+        );
+        return Ok(());
+    }
+    println!(
+        "{:>8} {:>8} {:>6} {:>10} {:>10} {:>11} {:>11} {:>8}  response",
+        "preset",
+        "U (m/s)",
+        "branch",
+        "pitch max",
+        "pitch min",
+        "plunge max",
+        "plunge min",
+        "f (Hz)"
+    );
+    for p in &rows {
+        println!(
+            "{:>8.2} {:>8.3} {:>6} {:>10.3} {:>10.3} {:>11.3} {:>11.3} {:>8}  {}",
+            p.preset_deg,
+            p.speed_m_s,
+            p.branch.as_str(),
+            p.pitch_max_deg,
+            p.pitch_min_deg,
+            p.plunge_max_mm,
+            p.plunge_min_mm,
+            p.frequency_hz
+                .map(|f| format!("{f:.3}"))
+                .unwrap_or("-".into()),
+            p.response.as_str()
+        );
+    }
+    if let Some(dir) = &a.out {
+        println!(
+            "wrote {}/bifurcation.csv, bifurcation.svg, bifurcation.png",
+            dir.display()
+        );
+    }
+    Ok(())
+}
+
+fn reproduce_cmd(a: ReproduceArgs) -> Result<()> {
+    if !(a.speed_step.is_finite() && a.speed_step >= 0.01) {
+        return Err(user(format!(
+            "--speed-step must be >= 0.01 m/s, got {}",
+            a.speed_step
+        )));
+    }
+    if !(a.duration.is_finite() && a.duration >= 2.0) {
+        return Err(user(format!(
+            "--duration must be >= 2 s, got {}",
+            a.duration
+        )));
+    }
+    let model = Model::new(&Case::dos_santos_2017())?;
+    let t0 = std::time::Instant::now();
+    let summary = reproduce::reproduce(
+        &model,
+        &a.out,
+        &reproduce::ReproduceOptions {
+            speed_step: a.speed_step,
+            duration: a.duration,
+            show_progress: std::io::stderr().is_terminal(),
+        },
+    )?;
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&summary)?);
+        return Ok(());
+    }
+    println!(
+        "Reproduced dos Santos et al. (2017) in {:.1} s; wrote {}/report.html",
+        t0.elapsed().as_secs_f64(),
+        a.out.display()
+    );
+    if let Some(cs) = summary["paper_checks"].as_array() {
+        for c in cs {
+            println!(
+                "  [{}] {} -- measured: {}",
+                if c["agrees"].as_bool().unwrap_or(false) {
+                    "agrees  "
+                } else {
+                    "DIFFERS "
+                },
+                c["statement"].as_str().unwrap_or(""),
+                c["measured"].as_str().unwrap_or("")
+            );
+        }
+    }
     Ok(())
 }

@@ -373,16 +373,16 @@ pub fn simulate_from<A: AeroModel>(
         }
         y = y_new;
         steps = k;
-        let mut moved = sys.aero.advance(&mode, h);
-        ev = stepper.nonlinear(&y, &moved, &mut n1);
+        // Loads and alpha' at the step's end with the step's (advanced) mode, then the mode
+        // update from the step's start over dt = h (it advances tau_v itself).
+        ev = stepper.nonlinear(&y, &sys.aero.advance(&mode, h), &mut n1);
         if sys
             .aero
-            .update_mode(&y[N_STRUCT..], &ev.input, &mut moved, h)
+            .update_mode(&y[N_STRUCT..], &ev.input, &mut mode, h)
         {
-            stepper.set_mode(&moved);
-            ev = stepper.nonlinear(&y, &moved, &mut n1);
+            stepper.set_mode(&mode);
+            ev = stepper.nonlinear(&y, &mode, &mut n1);
         }
-        mode = moved;
         if k % every == 0 {
             series.push(k as f64 * h, sys, &y, &mode, &ev);
         }

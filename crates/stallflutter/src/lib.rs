@@ -28,6 +28,7 @@ pub mod integrate;
 pub mod response;
 pub mod stability;
 pub mod structure;
+pub mod sweep;
 pub mod system;
 
 pub use case::{AeroKind, Case};

@@ -7,7 +7,8 @@
 //! rate `sigma` (1/s) is the least-squares slope of `ln(peak-to-peak)` over the cycles. Classes:
 //!
 //! * `diverging` – the run stopped on a non-finite state or a displacement limit;
-//! * `decaying` – at rest (pitch and plunge peak-to-peak below 1e-6 deg / 1e-6 mm), or the
+//! * `decaying` – at rest (pitch and plunge peak-to-peak below 1e-6 deg / 1e-6 mm, unless the
+//!   envelope grows, which is `growing`), or the
 //!   envelope shrinks by more than 5 % over the window (`sigma * T < -0.05`) and fewer than
 //!   20 % of the cycles are larger than the one before;
 //! * `growing` – the envelope grows by more than 5 % over the window with more than 80 % of
@@ -202,6 +203,95 @@ pub fn dominant_frequency(x: &[f64], fs: f64) -> Option<f64> {
     Some((k as f64 + off) * df)
 }
 
+/// One-sided power spectral density by Welch's method: Hann-windowed segments of `nperseg`
+/// samples with 50 % overlap, mean removed per segment, density scaling (unit²/Hz) so that
+/// `sum(psd) * df` equals the signal's variance (Parseval). Returns `(frequencies Hz, psd)`.
+/// If the signal is shorter than `nperseg`, one segment of the whole signal is used.
+pub fn welch(x: &[f64], fs: f64, nperseg: usize) -> (Vec<f64>, Vec<f64>) {
+    let n = x.len();
+    let m = nperseg.min(n).max(2);
+    let step = (m / 2).max(1);
+    let win: Vec<f64> = (0..m)
+        .map(|i| 0.5 - 0.5 * (2.0 * std::f64::consts::PI * i as f64 / m as f64).cos())
+        .collect();
+    let wss: f64 = win.iter().map(|w| w * w).sum();
+    let mut planner = RealFftPlanner::<f64>::new();
+    let fft = planner.plan_fft_forward(m);
+    let mut acc = vec![0.0; m / 2 + 1];
+    let mut segs = 0usize;
+    let mut start = 0;
+    let mut buf = fft.make_input_vec();
+    let mut spec = fft.make_output_vec();
+    while start + m <= n {
+        let seg = &x[start..start + m];
+        let mean = seg.iter().sum::<f64>() / m as f64;
+        for i in 0..m {
+            buf[i] = (seg[i] - mean) * win[i];
+        }
+        if fft.process(&mut buf, &mut spec).is_ok() {
+            for (a, c) in acc.iter_mut().zip(spec.iter()) {
+                *a += c.norm_sqr();
+            }
+            segs += 1;
+        }
+        start += step;
+    }
+    let scale = 1.0 / (fs * wss * segs.max(1) as f64);
+    let last = m / 2;
+    let psd: Vec<f64> = acc
+        .iter()
+        .enumerate()
+        .map(|(k, a)| {
+            // One-sided: double all bins but DC and (for even m) Nyquist.
+            let two = if k == 0 || (m % 2 == 0 && k == last) {
+                1.0
+            } else {
+                2.0
+            };
+            a * scale * two
+        })
+        .collect();
+    let freqs = (0..psd.len()).map(|k| k as f64 * fs / m as f64).collect();
+    (freqs, psd)
+}
+
+/// Dynamic-stall events in a time series after time `t_from` (s): the incidence (deg) and the
+/// angle of attack (deg) at each start of the vortex-shedding phase and of the reattachment
+/// phase.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct StallEvents {
+    /// Incidence at each vortex-shedding onset (deg).
+    pub vortex_incidence_deg: Vec<f64>,
+    /// Angle of attack at each vortex-shedding onset (deg).
+    pub vortex_alpha_deg: Vec<f64>,
+    /// Incidence at each reattachment start (deg).
+    pub reattachment_incidence_deg: Vec<f64>,
+    /// Angle of attack at each reattachment start (deg).
+    pub reattachment_alpha_deg: Vec<f64>,
+}
+
+/// Collect the stall events of `ts` after `t_from` (s).
+pub fn stall_events(ts: &TimeSeries, t_from: f64) -> StallEvents {
+    let mut ev = StallEvents::default();
+    for i in 1..ts.len() {
+        if ts.t[i] < t_from || ts.phase[i] == ts.phase[i - 1] {
+            continue;
+        }
+        match ts.phase[i] {
+            1 => {
+                ev.vortex_incidence_deg.push(ts.incidence_deg[i]);
+                ev.vortex_alpha_deg.push(ts.alpha_deg[i]);
+            }
+            2 => {
+                ev.reattachment_incidence_deg.push(ts.incidence_deg[i]);
+                ev.reattachment_alpha_deg.push(ts.alpha_deg[i]);
+            }
+            _ => {}
+        }
+    }
+    ev
+}
+
 /// Summarise a time series over its last `settle_fraction`.
 pub fn summarize(ts: &TimeSeries, settle_fraction: f64, diverged: bool) -> Summary {
     let n = ts.len();
@@ -253,7 +343,11 @@ fn classify(
         return ResponseClass::Diverging;
     }
     if pitch_pp < 1e-6 && plunge_pp < 1e-6 {
-        return ResponseClass::Decaying;
+        return if sigma.is_some_and(|g| g > 0.0) {
+            ResponseClass::Growing
+        } else {
+            ResponseClass::Decaying
+        };
     }
     let (Some(sigma), true) = (sigma, cyc.len() >= 3) else {
         // Not oscillating: decaying if the second half moves much less than the first.
@@ -327,6 +421,31 @@ mod tests {
         );
         assert!((s.pitch_pp_deg - 6.0).abs() < 1e-3);
         assert!(s.growth_rate_per_s.unwrap().abs() < 1e-3);
+    }
+
+    #[test]
+    fn welch_satisfies_parseval_and_finds_a_sine() {
+        let fs = 200.0;
+        let x: Vec<f64> = (0..40_000)
+            .map(|i| {
+                let t = i as f64 / fs;
+                2.0 * (2.0 * std::f64::consts::PI * 3.375 * t).sin()
+                    + 0.5 * (2.0 * std::f64::consts::PI * 10.125 * t).cos()
+            })
+            .collect();
+        let (f, p) = welch(&x, fs, 4096);
+        let df = f[1] - f[0];
+        let mean = x.iter().sum::<f64>() / x.len() as f64;
+        let var = x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / x.len() as f64;
+        // Parseval with a Hann window: integrated PSD equals the variance (2 + 0.125) to 1 %.
+        let integral: f64 = p.iter().sum::<f64>() * df;
+        assert!((integral - var).abs() / var < 0.01, "{integral} vs {var}");
+        let k = p
+            .iter()
+            .enumerate()
+            .fold(0, |b, (i, &v)| if v > p[b] { i } else { b });
+        // Peak within one bin (df = 0.049 Hz) of 3.375 Hz.
+        assert!((f[k] - 3.375).abs() <= df, "{}", f[k]);
     }
 
     #[test]

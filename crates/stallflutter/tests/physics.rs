@@ -368,6 +368,11 @@ fn full_bl_quasi_static_ramp_follows_kirchhoff_curve_and_sheds_vortex_at_cn1() {
 
     let mut checked = 0;
     let mut worst = 0.0f64;
+    let mut worst_lag = 0.0f64;
+    let tau_c = A[0] / (-l[0]) + A[1] / (-l[1]);
+    let tau_p = 1.7 / r.w;
+    let tau_f = 3.0 / r.w;
+    let tau_v = 6.0 / r.w;
     let mut onset: Option<(f64, f64, f64)> = None; // (alpha at switch, x9 there, x9 before)
     let mut prev_x9 = x[8];
     let mut shedding_steps = 0;
@@ -427,6 +432,28 @@ fn full_bl_quasi_static_ramp_follows_kirchhoff_curve_and_sheds_vortex_at_cn1() {
                 "alpha {a_deg:.3} deg: Cn {} vs static {cn_static}",
                 ld.cn
             );
+            // Sharper: the first-order ramp-following prediction. Each lag of time constant
+            // tau follows a ramp with delay tau: alpha_E = alpha - r tau_c; Cn'/Cn_alpha =
+            // alpha - r (tau_c + tau_p) + (4/M) r K_a T_I / Cn_alpha; f_a = f(Cn'/Cn_alpha
+            // delayed by tau_f = T_f0 c/(2U)); non-circulatory Cn = (4/M) r K_a T_I; vortex
+            // increment x12 = tau_v dCv/dt with tau_v = T_v0 c/(2U). Neglected terms are
+            // O((r tau)^2) ~ (6e-4 rad)^2: tolerance 1e-4 relative.
+            let a = inp.alpha;
+            let nc = 4.0 / r.mach * rate * r.k_a * r.ti;
+            let a_e = a - rate * tau_c;
+            let a_f = a - rate * (tau_c + tau_p + tau_f) + nc / CN_ALPHA;
+            let cv = |al: f64| CN_ALPHA * (1.0 - kfactor(kirchhoff(al.to_degrees()))) * al;
+            let h = 1e-5;
+            let cv_dot = rate * (cv(a + h) - cv(a - h)) / (2.0 * h);
+            let cn_lag =
+                CN_ALPHA * kfactor(kirchhoff(a_f.to_degrees())) * a_e + nc + tau_v * cv_dot;
+            let e = rel(ld.cn, cn_lag);
+            worst_lag = worst_lag.max(e);
+            assert!(
+                e < 1e-4,
+                "alpha {a_deg:.3} deg: Cn {} vs ramp prediction {cn_lag}",
+                ld.cn
+            );
             checked += 1;
         }
         prev_x9 = x[8];
@@ -434,7 +461,7 @@ fn full_bl_quasi_static_ramp_follows_kirchhoff_curve_and_sheds_vortex_at_cn1() {
     assert!(checked > 1000, "only {checked} points checked");
     // Ramp from ~13.44 to 25 deg at 0.5 deg/s is ~23 s of shedding (2.3e5 steps).
     assert!(shedding_steps > 100_000, "{shedding_steps} shedding steps");
-    eprintln!("ramp: worst relative Cn deviation from the static curve {worst:.2e}");
+    eprintln!("ramp: worst relative Cn deviation from the static curve {worst:.2e}, from the ramp prediction {worst_lag:.2e}");
 
     let (a_on, x9_on, x9_prev) = onset.expect("vortex shedding must start during the ramp");
     let cn1 = 1.45;
@@ -445,8 +472,6 @@ fn full_bl_quasi_static_ramp_follows_kirchhoff_curve_and_sheds_vortex_at_cn1() {
     // tau_c = A1/(b1 beta^2 w) + A2/(b2 beta^2 w) and tau_p = T_p/(2U/c). Onset alpha is where
     // that equals Cn1; the switch happens within one step (r dt) after it. Tolerance r dt +
     // 1e-5 deg (start-up transients have decayed by e^-400).
-    let tau_c = A[0] / (-l[0]) + A[1] / (-l[1]);
-    let tau_p = 1.7 / r.w;
     let a_pred = (cn1 / CN_ALPHA + rate * (tau_c + tau_p)
         - 4.0 / r.mach * rate * r.k_a * r.ti / CN_ALPHA)
         .to_degrees();
@@ -606,8 +631,10 @@ fn structure_alone_conserves_energy_and_free_decay_matches_exact_modal_solution(
     }
     for i in 0..4 {
         let scale = y0[0].abs() + y0[1].abs();
-        let sc = if i < 2 { scale } else { scale * 40.0 }; // rates ~ w * displacement
-                                                           // Simulation (RK4 with the library's accelerations) vs exact exp(A t) y0: 1e-8.
+        // Rates scale like w * displacement (w ~ 40 rad/s at most here).
+        let sc = if i < 2 { scale } else { scale * 40.0 };
+        // Simulation (RK4 with the library's accelerations) vs exact exp(A t) y0: 1e-8 of the
+        // displacement (or rate) scale.
         assert!(
             (y[i] - exact[i]).abs() < 1e-8 * sc,
             "y[{i}] sim {} exact {}",
@@ -1133,7 +1160,7 @@ fn a6_lift_tangential_sign_changes_cl_by_two_ct_sin_alpha_only() {
     // Independent Ct at the steady state: eta Cn_alpha sqrt(f(alpha)) alpha^2 (rel 1e-10).
     let ct = 0.965 * CN_ALPHA * kirchhoff(alpha_deg).sqrt() * alpha * alpha;
     assert!(rel(p.ct, ct) < 1e-10, "Ct {} vs {ct}", p.ct);
-    // Cl(+) - Cl(-) = 2 Ct sin(alpha), relative 1e-12.
+    // Cl(+) - Cl(-) = 2 Ct sin(alpha), relative 1e-10.
     assert!(
         rel(p.cl - m.cl, 2.0 * ct * alpha.sin()) < 1e-10,
         "{} vs {}",

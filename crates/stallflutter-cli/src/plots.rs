@@ -1,0 +1,441 @@
+//! Journal-style figures (SVG and PNG) with a bundled font (DejaVu Sans): no system libraries.
+
+use anyhow::{anyhow, Result};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use std::path::Path;
+use std::sync::Once;
+
+/// Marker of a series.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Mark {
+    None,
+    Circle,
+    Triangle,
+    Square,
+    Cross,
+    Dot,
+}
+
+/// Line of a series.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Line {
+    Solid,
+    Dashed,
+    Dotted,
+    None,
+}
+
+/// One data series.
+#[derive(Debug, Clone)]
+pub struct Series {
+    pub name: String,
+    pub xy: Vec<(f64, f64)>,
+    pub line: Line,
+    pub mark: Mark,
+    pub style: usize,
+}
+
+impl Series {
+    pub fn new(
+        name: impl Into<String>,
+        xy: Vec<(f64, f64)>,
+        line: Line,
+        mark: Mark,
+        style: usize,
+    ) -> Self {
+        Self {
+            name: name.into(),
+            xy: xy
+                .into_iter()
+                .filter(|p| p.0.is_finite() && p.1.is_finite())
+                .collect(),
+            line,
+            mark,
+            style,
+        }
+    }
+}
+
+/// One panel (axes).
+#[derive(Debug, Clone, Default)]
+pub struct Panel {
+    pub title: String,
+    pub xlabel: String,
+    pub ylabel: String,
+    pub series: Vec<Series>,
+}
+
+/// Colour-blind-safe palette whose entries also differ in grey level (Okabe–Ito, reordered).
+const PALETTE: [RGBColor; 6] = [
+    RGBColor(0, 0, 0),
+    RGBColor(0, 114, 178),
+    RGBColor(213, 94, 0),
+    RGBColor(0, 158, 115),
+    RGBColor(204, 121, 167),
+    RGBColor(150, 150, 150),
+];
+
+fn color(i: usize) -> RGBColor {
+    PALETTE[i % PALETTE.len()]
+}
+
+static FONT: Once = Once::new();
+
+fn register_font() {
+    FONT.call_once(|| {
+        let _ = plotters::style::register_font(
+            "sans-serif",
+            FontStyle::Normal,
+            dejavu::sans::regular(),
+        );
+        let _ = plotters::style::register_font("sans-serif", FontStyle::Bold, dejavu::sans::bold());
+    });
+}
+
+fn bounds(p: &Panel) -> (f64, f64, f64, f64) {
+    let mut x0 = f64::INFINITY;
+    let mut x1 = f64::NEG_INFINITY;
+    let mut y0 = f64::INFINITY;
+    let mut y1 = f64::NEG_INFINITY;
+    for s in &p.series {
+        for &(x, y) in &s.xy {
+            x0 = x0.min(x);
+            x1 = x1.max(x);
+            y0 = y0.min(y);
+            y1 = y1.max(y);
+        }
+    }
+    if !x0.is_finite() {
+        return (0.0, 1.0, 0.0, 1.0);
+    }
+    let pad = |a: f64, b: f64| {
+        let d = if b > a {
+            0.05 * (b - a)
+        } else {
+            0.5 * a.abs().max(1.0)
+        };
+        (a - d, b + d)
+    };
+    let (x0, x1) = pad(x0, x1);
+    let (y0, y1) = pad(y0, y1);
+    (x0, x1, y0, y1)
+}
+
+fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Panel) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    let (x0, x1, y0, y1) = bounds(p);
+    let mut chart = ChartBuilder::on(area)
+        .caption(&p.title, ("sans-serif", 18))
+        .margin(12)
+        .x_label_area_size(42)
+        .y_label_area_size(62)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(|e| anyhow!("plot: {e:?}"))?;
+    chart
+        .configure_mesh()
+        .x_desc(&p.xlabel)
+        .y_desc(&p.ylabel)
+        .label_style(("sans-serif", 14))
+        .axis_desc_style(("sans-serif", 15))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()
+        .map_err(|e| anyhow!("plot: {e:?}"))?;
+    for s in &p.series {
+        let c = color(s.style);
+        let st = ShapeStyle {
+            color: c.to_rgba(),
+            filled: false,
+            stroke_width: 2,
+        };
+        let pts = s.xy.clone();
+        let anno = match s.line {
+            Line::Solid => chart
+                .draw_series(LineSeries::new(pts.clone(), st))
+                .map_err(|e| anyhow!("plot: {e:?}"))?,
+            Line::Dashed => chart
+                .draw_series(DashedLineSeries::new(pts.clone(), 8, 5, st))
+                .map_err(|e| anyhow!("plot: {e:?}"))?,
+            Line::Dotted => chart
+                .draw_series(DashedLineSeries::new(pts.clone(), 2, 4, st))
+                .map_err(|e| anyhow!("plot: {e:?}"))?,
+            Line::None => chart
+                .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())
+                .map_err(|e| anyhow!("plot: {e:?}"))?,
+        };
+        let mark = s.mark;
+        let anno = anno.label(&s.name);
+        match (s.line, mark) {
+            (Line::None, Mark::Triangle) => {
+                anno.legend(move |(x, y)| TriangleMarker::new((x + 11, y), 5, c.stroke_width(2)));
+            }
+            (Line::None, Mark::Square) => {
+                anno.legend(move |(x, y)| {
+                    Rectangle::new([(x + 7, y - 4), (x + 15, y + 4)], c.stroke_width(2))
+                });
+            }
+            (Line::None, Mark::Cross) => {
+                anno.legend(move |(x, y)| Cross::new((x + 11, y), 4, c.stroke_width(2)));
+            }
+            (Line::None, Mark::Dot) => {
+                anno.legend(move |(x, y)| Circle::new((x + 11, y), 2, c.filled()));
+            }
+            (Line::None, _) => {
+                anno.legend(move |(x, y)| Circle::new((x + 11, y), 4, c.stroke_width(2)));
+            }
+            (Line::Solid, _) => {
+                anno.legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], st));
+            }
+            (Line::Dashed, _) => {
+                anno.legend(move |(x, y)| {
+                    EmptyElement::at((x, y))
+                        + PathElement::new(vec![(0, 0), (8, 0)], st)
+                        + PathElement::new(vec![(13, 0), (21, 0)], st)
+                });
+            }
+            (Line::Dotted, _) => {
+                anno.legend(move |(x, y)| {
+                    EmptyElement::at((x, y))
+                        + PathElement::new(vec![(0, 0), (2, 0)], st)
+                        + PathElement::new(vec![(6, 0), (8, 0)], st)
+                        + PathElement::new(vec![(12, 0), (14, 0)], st)
+                        + PathElement::new(vec![(18, 0), (20, 0)], st)
+                });
+            }
+        }
+        if mark != Mark::None {
+            match mark {
+                Mark::Circle => chart
+                    .draw_series(pts.iter().map(|&p| Circle::new(p, 4, c.stroke_width(2))))
+                    .map(|_| ()),
+                Mark::Dot => chart
+                    .draw_series(pts.iter().map(|&p| Circle::new(p, 2, c.filled())))
+                    .map(|_| ()),
+                Mark::Triangle => chart
+                    .draw_series(
+                        pts.iter()
+                            .map(|&p| TriangleMarker::new(p, 5, c.stroke_width(2))),
+                    )
+                    .map(|_| ()),
+                Mark::Square => chart
+                    .draw_series(pts.iter().map(|&p| {
+                        EmptyElement::at(p) + Rectangle::new([(-4, -4), (4, 4)], c.stroke_width(2))
+                    }))
+                    .map(|_| ()),
+                Mark::Cross => chart
+                    .draw_series(pts.iter().map(|&p| Cross::new(p, 4, c.stroke_width(2))))
+                    .map(|_| ()),
+                Mark::None => Ok(()),
+            }
+            .map_err(|e| anyhow!("plot: {e:?}"))?;
+        }
+    }
+    if p.series.iter().any(|s| !s.name.is_empty()) {
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(RGBColor(160, 160, 160))
+            .label_font(("sans-serif", 13))
+            .position(SeriesLabelPosition::UpperLeft)
+            .draw()
+            .map_err(|e| anyhow!("plot: {e:?}"))?;
+    }
+    Ok(())
+}
+
+fn draw_all<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    panels: &[Panel],
+    cols: usize,
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    root.fill(&WHITE).map_err(|e| anyhow!("plot: {e:?}"))?;
+    let rows = panels.len().div_ceil(cols);
+    let areas = root.split_evenly((rows, cols));
+    for (a, p) in areas.iter().zip(panels) {
+        draw_panel(a, p)?;
+    }
+    root.present().map_err(|e| anyhow!("plot: {e:?}"))?;
+    Ok(())
+}
+
+/// Write `stem.svg` and `stem.png` with the panels on a grid of `cols` columns.
+pub fn save(stem: &Path, panels: &[Panel], cols: usize) -> Result<()> {
+    register_font();
+    let cols = cols.max(1);
+    let rows = panels.len().div_ceil(cols) as u32;
+    let size = (560 * cols as u32, 420 * rows);
+    let svg = stem.with_extension("svg");
+    draw_all(
+        SVGBackend::new(&svg, size).into_drawing_area(),
+        panels,
+        cols,
+    )?;
+    let png = stem.with_extension("png");
+    draw_all(
+        BitMapBackend::new(&png, size).into_drawing_area(),
+        panels,
+        cols,
+    )?;
+    Ok(())
+}
+
+/// Grey-scale map `z[j][i]` over `x[i]` (columns) and `y[j]` (rows), with a colour bar; `z` in
+/// its own unit (e.g. log10 PSD). Written as `stem.svg` and `stem.png`.
+#[allow(clippy::too_many_arguments)]
+pub fn save_map(
+    stem: &Path,
+    title: &str,
+    xlabel: &str,
+    ylabel: &str,
+    zlabel: &str,
+    x: &[f64],
+    y: &[f64],
+    z: &[Vec<f64>],
+) -> Result<()> {
+    register_font();
+    let svg = stem.with_extension("svg");
+    draw_map(
+        SVGBackend::new(&svg, (760, 480)).into_drawing_area(),
+        title,
+        xlabel,
+        ylabel,
+        zlabel,
+        x,
+        y,
+        z,
+    )?;
+    let png = stem.with_extension("png");
+    draw_map(
+        BitMapBackend::new(&png, (760, 480)).into_drawing_area(),
+        title,
+        xlabel,
+        ylabel,
+        zlabel,
+        x,
+        y,
+        z,
+    )?;
+    Ok(())
+}
+
+fn shade(t: f64) -> RGBColor {
+    // White (low) to black (high): readable in greyscale.
+    let v = (255.0 * (1.0 - t.clamp(0.0, 1.0))).round() as u8;
+    RGBColor(v, v, v)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn draw_map<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    title: &str,
+    xlabel: &str,
+    ylabel: &str,
+    zlabel: &str,
+    x: &[f64],
+    y: &[f64],
+    z: &[Vec<f64>],
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    root.fill(&WHITE).map_err(|e| anyhow!("plot: {e:?}"))?;
+    let (main, bar) = root.split_horizontally(660);
+    let zmin = z
+        .iter()
+        .flatten()
+        .copied()
+        .filter(|v| v.is_finite())
+        .fold(f64::INFINITY, f64::min);
+    let zmax = z
+        .iter()
+        .flatten()
+        .copied()
+        .filter(|v| v.is_finite())
+        .fold(f64::NEG_INFINITY, f64::max);
+    let (zmin, zmax) = if zmin.is_finite() && zmax > zmin {
+        (zmin, zmax)
+    } else {
+        (0.0, 1.0)
+    };
+    let half = |v: &[f64], i: usize| -> (f64, f64) {
+        let d0 = if i > 0 {
+            0.5 * (v[i] - v[i - 1])
+        } else if v.len() > 1 {
+            0.5 * (v[1] - v[0])
+        } else {
+            0.5
+        };
+        let d1 = if i + 1 < v.len() {
+            0.5 * (v[i + 1] - v[i])
+        } else {
+            d0
+        };
+        (v[i] - d0, v[i] + d1)
+    };
+    let (x0, x1) = (half(x, 0).0, half(x, x.len() - 1).1);
+    let (y0, y1) = (half(y, 0).0, half(y, y.len() - 1).1);
+    let mut chart = ChartBuilder::on(&main)
+        .caption(title, ("sans-serif", 18))
+        .margin(12)
+        .x_label_area_size(42)
+        .y_label_area_size(56)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(|e| anyhow!("plot: {e:?}"))?;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc(xlabel)
+        .y_desc(ylabel)
+        .label_style(("sans-serif", 14))
+        .axis_desc_style(("sans-serif", 15))
+        .draw()
+        .map_err(|e| anyhow!("plot: {e:?}"))?;
+    let mut cells = Vec::new();
+    for (j, row) in z.iter().enumerate() {
+        for (i, &v) in row.iter().enumerate() {
+            let (xa, xb) = half(x, i);
+            let (ya, yb) = half(y, j);
+            let t = if v.is_finite() {
+                (v - zmin) / (zmax - zmin)
+            } else {
+                0.0
+            };
+            cells.push(Rectangle::new([(xa, ya), (xb, yb)], shade(t).filled()));
+        }
+    }
+    chart
+        .draw_series(cells)
+        .map_err(|e| anyhow!("plot: {e:?}"))?;
+    let mut cb = ChartBuilder::on(&bar)
+        .margin_top(40)
+        .margin_bottom(54)
+        .margin_right(8)
+        .y_label_area_size(44)
+        .build_cartesian_2d(0.0..1.0, zmin..zmax)
+        .map_err(|e| anyhow!("plot: {e:?}"))?;
+    cb.configure_mesh()
+        .disable_mesh()
+        .disable_x_axis()
+        .y_desc(zlabel)
+        .label_style(("sans-serif", 12))
+        .axis_desc_style(("sans-serif", 13))
+        .draw()
+        .map_err(|e| anyhow!("plot: {e:?}"))?;
+    let n = 64;
+    cb.draw_series((0..n).map(|k| {
+        let a = zmin + (zmax - zmin) * k as f64 / n as f64;
+        let b = zmin + (zmax - zmin) * (k + 1) as f64 / n as f64;
+        Rectangle::new(
+            [(0.0, a), (1.0, b)],
+            shade((k as f64 + 0.5) / n as f64).filled(),
+        )
+    }))
+    .map_err(|e| anyhow!("plot: {e:?}"))?;
+    root.present().map_err(|e| anyhow!("plot: {e:?}"))?;
+    Ok(())
+}

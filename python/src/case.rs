@@ -1,0 +1,274 @@
+//! The `Case` class: a validated case and the analyses run on it.
+
+use crate::convert::{airspeed, model, preset, to_py};
+use crate::errors::{case_err, case_err_prefixed, run_err};
+use crate::simulation::PySimulation;
+use pyo3::exceptions::{PyFileNotFoundError, PyOSError, PyTypeError};
+use pyo3::prelude::*;
+use pyo3::types::{PyMapping, PyTuple};
+use stallflutter::{Case, Error};
+use std::path::PathBuf;
+
+/// A validated stallflutter case: structure, flow, aerodynamics, conventions and the
+/// `[simulation]` / `[flutter]` settings.
+///
+/// Cases are immutable. Build one with `Case.default()` (the dos Santos et al. 2017 case),
+/// `Case.from_toml(path)`, `Case.from_toml_str(text)` or `Case.from_dict(d)`; to change a
+/// value, edit `case.to_dict()` and call `Case.from_dict` again. Every constructor validates
+/// the case and raises `CaseError` with the library's message naming the offending key.
+///
+/// Analyses: `flutter()`, `simulate()` and `stability()`; they release the GIL while the
+/// engine runs, so other Python threads keep running.
+#[pyclass(name = "Case", module = "stallflutter", frozen, eq)]
+#[derive(Debug, Clone, PartialEq)]
+pub struct PyCase {
+    pub(crate) inner: Case,
+}
+
+impl PyCase {
+    fn validated(py: Python<'_>, case: Case, prefix: Option<&str>) -> PyResult<Self> {
+        case.validate()
+            .map_err(|e| case_err_prefixed(py, e, prefix))?;
+        Ok(Self { inner: case })
+    }
+}
+
+#[pymethods]
+impl PyCase {
+    /// The embedded dos Santos, Pereira & Marques (2017) case (paper Tables 1-2), the same
+    /// as the CLI uses without a case file.
+    #[staticmethod]
+    fn default() -> Self {
+        Self {
+            inner: Case::dos_santos_2017(),
+        }
+    }
+
+    /// Alias of `Case.default()`.
+    #[staticmethod]
+    fn dos_santos_2017() -> Self {
+        Self::default()
+    }
+
+    /// Read and validate a TOML case file.
+    ///
+    /// Raises `FileNotFoundError` if the file does not exist, `OSError` if it cannot be
+    /// read, and `CaseError` (message prefixed with the path, like the CLI) if it is not a
+    /// valid case.
+    #[staticmethod]
+    fn from_toml(py: Python<'_>, path: PathBuf) -> PyResult<Self> {
+        let shown = path.display().to_string();
+        let text = std::fs::read_to_string(&path).map_err(|e| {
+            let args = (
+                e.raw_os_error().unwrap_or(0),
+                format!("cannot read case file: {e}"),
+                shown.clone(),
+            );
+            match e.kind() {
+                std::io::ErrorKind::NotFound => PyFileNotFoundError::new_err(args),
+                _ => PyOSError::new_err(args),
+            }
+        })?;
+        let case = Case::from_toml_str(&text).map_err(|e| case_err_prefixed(py, e, Some(&shown)))?;
+        Ok(Self { inner: case })
+    }
+
+    /// Parse and validate a case from TOML text (the format of `cases/*.toml`).
+    #[staticmethod]
+    fn from_toml_str(py: Python<'_>, text: &str) -> PyResult<Self> {
+        let case = Case::from_toml_str(text).map_err(|e| case_err(py, e))?;
+        Ok(Self { inner: case })
+    }
+
+    /// Build and validate a case from a mapping with the layout of the TOML file (as
+    /// returned by `to_dict()`): tables are dicts, arrays are lists.
+    ///
+    /// Unknown or missing keys and wrong types raise `CaseError` naming the key and its
+    /// dotted path; out-of-range values raise `CaseError` with the library's message.
+    #[staticmethod]
+    fn from_dict(py: Python<'_>, d: &Bound<'_, PyAny>) -> PyResult<Self> {
+        if d.cast::<PyMapping>().is_err() {
+            return Err(PyTypeError::new_err(format!(
+                "Case.from_dict expects a dict, got {}",
+                d.get_type().name()?
+            )));
+        }
+        let mut de = pythonize::Depythonizer::from_object(d);
+        let case: Case = serde_path_to_error::deserialize(&mut de).map_err(|e| {
+            let path = e.path().to_string();
+            let inner = e.into_inner();
+            let msg = if path == "." || path.is_empty() {
+                format!("case dict: {inner}")
+            } else {
+                format!("case dict at `{path}`: {inner}")
+            };
+            case_err(py, Error::Parse(msg))
+        })?;
+        Self::validated(py, case, None)
+    }
+
+    /// The case as a dict with the layout of the TOML file (a deep copy; editing it does
+    /// not change the case).
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        to_py(py, &self.inner)
+    }
+
+    /// The case as TOML text, readable by `Case.from_toml_str` and the CLI.
+    fn to_toml(&self) -> String {
+        self.inner.to_toml_string()
+    }
+
+    /// Short name of the case.
+    #[getter]
+    fn name(&self) -> &str {
+        &self.inner.name
+    }
+
+    /// Free-text description of the case.
+    #[getter]
+    fn description(&self) -> &str {
+        &self.inner.description
+    }
+
+    /// `b w_t` (m/s): the reference speed of the reduced velocity `U / (b w_t)`.
+    #[getter]
+    fn b_omega_pitch_m_s(&self, py: Python<'_>) -> PyResult<f64> {
+        Ok(model(py, &self.inner, None)?.b_omega_pitch())
+    }
+
+    /// Linear flutter search at one preset, as `stallflutter flutter --json`.
+    ///
+    /// Args:
+    ///     preset_deg: preset angle (deg); `None` = the case's `structure.preset_deg`.
+    ///     aero: `"bl"` (12 states) or `"bl-attached"` (8 states, linear); `None` = the
+    ///         case's `[aero] model`.
+    ///
+    /// Returns:
+    ///     dict with the keys of one element of the CLI's `results` array: `preset_deg`,
+    ///     `aero`, `status` (`"flutter"`, `"non-smooth"` or `"none"`),
+    ///     `flutter_speed_m_s`, `reduced_velocity`, `frequency_hz` (`None` unless
+    ///     `status == "flutter"`), `note` and `detail` (the full outcome).
+    #[pyo3(signature = (preset_deg = Some(0.0), aero = Some("bl")))]
+    fn flutter<'py>(
+        &self,
+        py: Python<'py>,
+        preset_deg: Option<f64>,
+        aero: Option<&str>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let m = model(py, &self.inner, aero)?;
+        let p = preset(&self.inner, preset_deg);
+        let report = py
+            .detach(|| m.flutter(p))
+            .map_err(|e| run_err(py, e))?;
+        to_py(py, &report.record())
+    }
+
+    /// Time simulation from the case's initial disturbance, as `stallflutter simulate`.
+    ///
+    /// Give exactly one of `speed_m_s` and `reduced_velocity`.
+    ///
+    /// Args:
+    ///     speed_m_s: airspeed U (m/s).
+    ///     preset_deg: preset angle (deg); `None` = the case's `structure.preset_deg`.
+    ///     duration_s: simulated time (s); `None` = the case's `simulation.duration_s`.
+    ///     dt_s: time step (s); `None` = the case's `simulation.dt_s`.
+    ///     aero: `"bl"` or `"bl-attached"`; `None` = the case's `[aero] model`.
+    ///     reduced_velocity: airspeed as `U / (b w_t)` instead of `speed_m_s`.
+    ///
+    /// Returns:
+    ///     `Simulation` with 1-D numpy time series and `summary`, the dict printed by
+    ///     `stallflutter simulate --json`.
+    #[pyo3(signature = (
+        speed_m_s = None,
+        preset_deg = Some(0.0),
+        duration_s = None,
+        dt_s = None,
+        aero = Some("bl"),
+        reduced_velocity = None,
+    ))]
+    #[allow(clippy::too_many_arguments)]
+    fn simulate(
+        &self,
+        py: Python<'_>,
+        speed_m_s: Option<f64>,
+        preset_deg: Option<f64>,
+        duration_s: Option<f64>,
+        dt_s: Option<f64>,
+        aero: Option<&str>,
+        reduced_velocity: Option<f64>,
+    ) -> PyResult<PySimulation> {
+        let m = model(py, &self.inner, aero)?;
+        let speed = airspeed(py, &m, speed_m_s, reduced_velocity)?;
+        let p = preset(&self.inner, preset_deg);
+        let mut opt = m.sim_options();
+        if let Some(d) = duration_s {
+            opt.duration = d;
+        }
+        if let Some(dt) = dt_s {
+            opt.dt = dt;
+        }
+        let (sim, record) = py
+            .detach(|| {
+                let sim = m.simulate(speed, p, &opt)?;
+                let record = m.simulation_record(speed, p, &opt, &sim);
+                Ok::<_, Error>((sim, record))
+            })
+            .map_err(|e| run_err(py, e))?;
+        PySimulation::new(py, sim.series, to_py(py, &record)?)
+    }
+
+    /// Static equilibrium and eigenvalues at one airspeed, as `stallflutter stability --json`.
+    ///
+    /// Give exactly one of `speed_m_s` and `reduced_velocity`.
+    ///
+    /// Args:
+    ///     speed_m_s: airspeed U (m/s).
+    ///     preset_deg: preset angle (deg); `None` = the case's `structure.preset_deg`.
+    ///     aero: `"bl"` or `"bl-attached"`; `None` = the case's `[aero] model`.
+    ///     reduced_velocity: airspeed as `U / (b w_t)` instead of `speed_m_s`.
+    ///
+    /// Returns:
+    ///     dict with `speed_m_s`, `alpha_deg`, `pitch_deg`, `plunge_hb`, `eigenvalues`
+    ///     (list of `[re, im]`), `modes` (list of dicts), `real_eigenvalues` and `nonsmooth`.
+    #[pyo3(signature = (speed_m_s = None, preset_deg = Some(0.0), aero = Some("bl"), reduced_velocity = None))]
+    fn stability<'py>(
+        &self,
+        py: Python<'py>,
+        speed_m_s: Option<f64>,
+        preset_deg: Option<f64>,
+        aero: Option<&str>,
+        reduced_velocity: Option<f64>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let m = model(py, &self.inner, aero)?;
+        let speed = airspeed(py, &m, speed_m_s, reduced_velocity)?;
+        let p = preset(&self.inner, preset_deg);
+        let st = py
+            .detach(|| m.stability(speed, p))
+            .map_err(|e| run_err(py, e))?;
+        to_py(py, &st)
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Case(name={:?}, aero={:?})",
+            self.inner.name,
+            self.inner.aero.model.as_str()
+        )
+    }
+
+    /// Pickle support: rebuilt from `to_dict()` (exact, floats round-trip).
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {
+        let py = slf.py();
+        let from_dict = slf.get_type().getattr("from_dict")?;
+        let d = slf.get().to_dict(py)?;
+        PyTuple::new(py, [from_dict, PyTuple::new(py, [d])?.into_any()])
+    }
+
+    fn __copy__(slf: &Bound<'_, Self>) -> Py<Self> {
+        slf.clone().unbind()
+    }
+
+    fn __deepcopy__(slf: &Bound<'_, Self>, _memo: &Bound<'_, PyAny>) -> Py<Self> {
+        slf.clone().unbind()
+    }
+}

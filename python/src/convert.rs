@@ -1,0 +1,73 @@
+//! Argument resolution shared by every entry point, and library records -> Python objects.
+
+use crate::errors::{argument, case_err, run_err};
+use pyo3::prelude::*;
+use serde::Serialize;
+use stallflutter::{AeroKind, Case, Model};
+
+/// A library record as a Python object, through the same `serde_json` serialization as the
+/// CLI's `--json` output, parsed with Python's `json.loads`: floats are identical to the
+/// CLI's to the last digit, `None` stands where the CLI prints `null` (absent values and
+/// non-finite floats alike), and arrays become lists.
+pub(crate) fn to_py<'py, T: Serialize>(py: Python<'py>, value: &T) -> PyResult<Bound<'py, PyAny>> {
+    let text = serde_json::to_string(value).map_err(|e| {
+        pyo3::exceptions::PyRuntimeError::new_err(format!("serializing a result: {e}"))
+    })?;
+    py.import("json")?.getattr("loads")?.call1((text,))
+}
+
+/// The aerodynamic model: `None` = the case's `[aero] model`, else `"bl"` or `"bl-attached"`.
+pub(crate) fn aero_kind(py: Python<'_>, case: &Case, aero: Option<&str>) -> PyResult<AeroKind> {
+    match aero {
+        None => Ok(case.aero.model),
+        Some(s) => s.parse::<AeroKind>().map_err(|e| run_err(py, e)),
+    }
+}
+
+/// The model of `case` with the aerodynamic model `aero` (see [`aero_kind`]).
+pub(crate) fn model(py: Python<'_>, case: &Case, aero: Option<&str>) -> PyResult<Model> {
+    let kind = aero_kind(py, case, aero)?;
+    Ok(Model::new(case)
+        .map_err(|e| case_err(py, e))?
+        .with_aero(kind))
+}
+
+/// The preset (deg): `None` = the case's `structure.preset_deg`. Range checks are the
+/// library's.
+pub(crate) fn preset(case: &Case, preset_deg: Option<f64>) -> f64 {
+    preset_deg.unwrap_or(case.structure.preset_deg)
+}
+
+/// The airspeed (m/s) from exactly one of `speed_m_s` and `reduced_velocity` (`U / (b w_t)`),
+/// like the CLI's `--speed` / `--reduced-velocity`. Range checks of the airspeed are the
+/// library's.
+pub(crate) fn airspeed(
+    py: Python<'_>,
+    model: &Model,
+    speed_m_s: Option<f64>,
+    reduced_velocity: Option<f64>,
+) -> PyResult<f64> {
+    match (speed_m_s, reduced_velocity) {
+        (Some(u), None) => Ok(u),
+        (None, Some(v)) => {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(argument(
+                    py,
+                    "reduced_velocity",
+                    format!("must be > 0, got {v}"),
+                ));
+            }
+            Ok(model.speed_from_reduced_velocity(v))
+        }
+        (Some(_), Some(_)) => Err(argument(
+            py,
+            "speed",
+            "give either speed_m_s or reduced_velocity, not both".into(),
+        )),
+        (None, None) => Err(argument(
+            py,
+            "speed",
+            "give speed_m_s or reduced_velocity".into(),
+        )),
+    }
+}

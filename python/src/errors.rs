@@ -1,0 +1,101 @@
+//! Python exceptions and the mapping of library errors onto them.
+//!
+//! All exceptions derive from `ValueError` through `StallflutterError`, so
+//! `except ValueError` catches every bad input. The message is the library's message
+//! (`str(err)`), and errors about one value carry its dotted path in `err.field`.
+
+use pyo3::create_exception;
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use stallflutter::Error;
+
+create_exception!(
+    stallflutter,
+    StallflutterError,
+    PyValueError,
+    "Base class of every error raised by stallflutter (a `ValueError`).\n\n\
+     `str(err)` is the library's message; `err.field` is the dotted path of the offending \
+     value (e.g. `\"structure.chord_m\"`, `\"speed\"`) when the error is about one value, \
+     else `None`."
+);
+create_exception!(
+    stallflutter,
+    CaseError,
+    StallflutterError,
+    "The case is invalid: TOML syntax, unknown or missing keys, or a value out of range."
+);
+create_exception!(
+    stallflutter,
+    ArgumentError,
+    StallflutterError,
+    "An argument of a call is invalid (e.g. airspeed <= 0 or NaN, unknown `aero` model, \
+     bad time step)."
+);
+create_exception!(
+    stallflutter,
+    NumericalError,
+    StallflutterError,
+    "A numerical procedure failed (e.g. the equilibrium search did not converge)."
+);
+
+/// Register the exception classes in the module.
+pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add("StallflutterError", py.get_type::<StallflutterError>())?;
+    m.add("CaseError", py.get_type::<CaseError>())?;
+    m.add("ArgumentError", py.get_type::<ArgumentError>())?;
+    m.add("NumericalError", py.get_type::<NumericalError>())?;
+    Ok(())
+}
+
+/// Attach `field` (or `None`) to a freshly made exception.
+fn with_field(py: Python<'_>, err: PyErr, field: Option<&str>) -> PyErr {
+    // Setting an attribute on a new exception instance cannot fail in practice; if it did,
+    // the exception without the attribute is still the right one to raise.
+    let _ = err.value(py).setattr("field", field);
+    err
+}
+
+fn field_of(e: &Error) -> Option<&str> {
+    match e {
+        Error::Invalid { field, .. } => Some(field.as_str()),
+        _ => None,
+    }
+}
+
+/// A library error raised while building or validating a case: invalid values and parse
+/// failures are `CaseError`.
+pub(crate) fn case_err(py: Python<'_>, e: Error) -> PyErr {
+    case_err_prefixed(py, e, None)
+}
+
+/// As [`case_err`], with the message prefixed by `prefix: ` (the file name, like the CLI).
+pub(crate) fn case_err_prefixed(py: Python<'_>, e: Error, prefix: Option<&str>) -> PyErr {
+    let msg = match prefix {
+        Some(p) => format!("{p}: {e}"),
+        None => e.to_string(),
+    };
+    let err = match e {
+        Error::Numerical(_) => NumericalError::new_err(msg),
+        _ => CaseError::new_err(msg),
+    };
+    with_field(py, err, field_of(&e))
+}
+
+/// A library error raised by a run on a valid case: invalid values are the call's arguments
+/// (`ArgumentError`), numerical failures are `NumericalError`.
+pub(crate) fn run_err(py: Python<'_>, e: Error) -> PyErr {
+    let msg = e.to_string();
+    let err = match e {
+        Error::Invalid { .. } => ArgumentError::new_err(msg),
+        Error::Parse(_) => CaseError::new_err(msg),
+        Error::Numerical(_) => NumericalError::new_err(msg),
+    };
+    with_field(py, err, field_of(&e))
+}
+
+/// An `ArgumentError` from the binding's own argument checks, worded like the library's
+/// (`invalid `field`: reason`).
+pub(crate) fn argument(py: Python<'_>, field: &str, reason: String) -> PyErr {
+    run_err(py, Error::invalid(field, reason))
+}

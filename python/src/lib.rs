@@ -1,0 +1,43 @@
+//! `stallflutter._native`: the Python extension module of the stallflutter toolkit.
+//!
+//! The binding layer is thin by design: it parses arguments, calls [`stallflutter::Model`]
+//! with the GIL released, and hands the library's own record structs (serialized with
+//! `serde_json`, exactly as the CLI prints them) back to Python. No physics lives here.
+//!
+//! Layout (one module per Python-facing concept, so new entry points slot in beside them):
+//!
+//! * [`errors`]: the exception hierarchy and the mapping of [`stallflutter::Error`] onto it.
+//! * [`convert`]: argument parsing shared by all entry points (aerodynamic model, airspeed or
+//!   reduced velocity, preset) and the serde -> Python conversion of library records.
+//! * [`case`]: the `Case` class (construction, serialization, `flutter`, `simulate`,
+//!   `stability`).
+//! * [`simulation`]: the `Simulation` result class (numpy time series + summary dict).
+//!
+//! Planned (issue 5, once the library has them): `Case.sweep(...)` goes into a `sweep` module
+//! called from a thin method of `Case`, and the prescribed-motion driver
+//! `stallflutter.pitching(...)` into a `driver` module registered below as a module-level
+//! function. Both follow the same pattern: resolve arguments with [`convert`], run the library
+//! call inside `py.detach`, map errors with [`errors::run_err`], convert records with
+//! [`convert::to_py`].
+
+mod case;
+mod convert;
+mod errors;
+mod simulation;
+
+use pyo3::prelude::*;
+
+/// Native part of the `stallflutter` Python package. Import `stallflutter` instead.
+#[pymodule]
+fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add(
+        "DOS_SANTOS_2017_TOML",
+        stallflutter::case::DOS_SANTOS_2017_TOML,
+    )?;
+    m.add("SERIES_FIELDS", simulation::SERIES_FIELDS.to_vec())?;
+    errors::register(m)?;
+    m.add_class::<case::PyCase>()?;
+    m.add_class::<simulation::PySimulation>()?;
+    Ok(())
+}

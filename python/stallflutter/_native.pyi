@@ -1,0 +1,182 @@
+"""Type stubs of the native extension module `stallflutter._native`."""
+
+import os
+from typing import Any, Final, Literal, final
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: Final[str]
+DOS_SANTOS_2017_TOML: Final[str]
+"""The embedded dos Santos et al. (2017) case as TOML text."""
+SERIES_FIELDS: Final[list[str]]
+"""Names of the `Simulation` time series, in the column order of the CLI's CSV."""
+
+_AeroModel = Literal["bl", "bl-attached"]
+
+class StallflutterError(ValueError):
+    """Base class of every error raised by stallflutter (a `ValueError`).
+
+    `str(err)` is the library's message; `field` is the dotted path of the offending value
+    (e.g. `"structure.chord_m"`, `"speed"`) when the error is about one value, else `None`.
+    """
+
+    field: str | None
+
+class CaseError(StallflutterError):
+    """The case is invalid: TOML syntax, unknown or missing keys, or a value out of range."""
+
+class ArgumentError(StallflutterError):
+    """An argument of a call is invalid (airspeed <= 0 or NaN, unknown `aero`, bad step)."""
+
+class NumericalError(StallflutterError):
+    """A numerical procedure failed (e.g. the equilibrium search did not converge)."""
+
+@final
+class Case:
+    """A validated, immutable stallflutter case.
+
+    Build with `Case.default()`, `Case.from_toml(path)`, `Case.from_toml_str(text)` or
+    `Case.from_dict(d)`; to change a value, edit `to_dict()` and call `from_dict` again.
+    """
+
+    @staticmethod
+    def default() -> Case:
+        """The embedded dos Santos, Pereira & Marques (2017) case (paper Tables 1-2)."""
+    @staticmethod
+    def dos_santos_2017() -> Case:
+        """Alias of `Case.default()`."""
+    @staticmethod
+    def from_toml(path: str | os.PathLike[str]) -> Case:
+        """Read and validate a TOML case file.
+
+        Raises `FileNotFoundError` if it does not exist, `OSError` if it cannot be read and
+        `CaseError` (message prefixed with the path) if it is not a valid case.
+        """
+    @staticmethod
+    def from_toml_str(text: str) -> Case:
+        """Parse and validate a case from TOML text."""
+    @staticmethod
+    def from_dict(d: dict[str, Any]) -> Case:
+        """Build and validate a case from a dict with the layout of the TOML file.
+
+        Unknown or missing keys, wrong types and out-of-range values raise `CaseError`
+        naming the key.
+        """
+    def to_dict(self) -> dict[str, Any]:
+        """The case as a dict with the layout of the TOML file (a deep copy)."""
+    def to_toml(self) -> str:
+        """The case as TOML text."""
+    @property
+    def name(self) -> str:
+        """Short name of the case."""
+    @property
+    def description(self) -> str:
+        """Free-text description of the case."""
+    @property
+    def b_omega_pitch_m_s(self) -> float:
+        """`b w_t` (m/s): the reference speed of the reduced velocity `U / (b w_t)`."""
+    def flutter(
+        self,
+        preset_deg: float | None = 0.0,
+        aero: _AeroModel | None = "bl",
+    ) -> dict[str, Any]:
+        """Linear flutter search at one preset, as one result of `stallflutter flutter --json`.
+
+        `None` for `preset_deg` / `aero` means the case's preset / `[aero] model`. Returns a
+        dict with `preset_deg`, `aero`, `status` (`"flutter"`, `"non-smooth"`, `"none"`),
+        `flutter_speed_m_s`, `reduced_velocity`, `frequency_hz`, `note` and `detail`.
+        """
+    def simulate(
+        self,
+        speed_m_s: float | None = None,
+        preset_deg: float | None = 0.0,
+        duration_s: float | None = None,
+        dt_s: float | None = None,
+        aero: _AeroModel | None = "bl",
+        reduced_velocity: float | None = None,
+    ) -> Simulation:
+        """Time simulation from the case's initial disturbance, as `stallflutter simulate`.
+
+        Give exactly one of `speed_m_s` (m/s) and `reduced_velocity` (`U / (b w_t)`).
+        `duration_s` / `dt_s` default to the case's `[simulation]` table; `None` for
+        `preset_deg` / `aero` means the case's preset / `[aero] model`. The GIL is released
+        while the engine runs.
+        """
+    def stability(
+        self,
+        speed_m_s: float | None = None,
+        preset_deg: float | None = 0.0,
+        aero: _AeroModel | None = "bl",
+        reduced_velocity: float | None = None,
+    ) -> dict[str, Any]:
+        """Static equilibrium and eigenvalues, as `stallflutter stability --json`.
+
+        Returns a dict with `speed_m_s`, `alpha_deg`, `pitch_deg`, `plunge_hb`,
+        `eigenvalues` (list of `[re, im]`), `modes`, `real_eigenvalues` and `nonsmooth`.
+        """
+    def __eq__(self, other: object) -> bool: ...
+    def __reduce__(self) -> tuple[Any, tuple[dict[str, Any]]]: ...
+    def __copy__(self) -> Case: ...
+    def __deepcopy__(self, memo: Any) -> Case: ...
+
+@final
+class Simulation:
+    """Result of `Case.simulate`: read-only 1-D numpy time series and the `summary` dict.
+
+    All series have the same length: `duration_s / dt_s + 1` samples (with the case's
+    `output_every` = 1) unless the run diverged and stopped early.
+    """
+
+    @property
+    def t(self) -> npt.NDArray[np.float64]:
+        """Time (s)."""
+    @property
+    def plunge_hb(self) -> npt.NDArray[np.float64]:
+        """Plunge `hb` (dimensionless, positive down)."""
+    @property
+    def plunge_mm(self) -> npt.NDArray[np.float64]:
+        """Plunge `h` (mm, positive down)."""
+    @property
+    def pitch_deg(self) -> npt.NDArray[np.float64]:
+        """Structural pitch (deg)."""
+    @property
+    def incidence_deg(self) -> npt.NDArray[np.float64]:
+        """Incidence = structural pitch + preset (deg)."""
+    @property
+    def alpha_deg(self) -> npt.NDArray[np.float64]:
+        """Angle of attack (deg)."""
+    @property
+    def plunge_rate_mm_s(self) -> npt.NDArray[np.float64]:
+        """Plunge rate (mm/s)."""
+    @property
+    def pitch_rate_deg_s(self) -> npt.NDArray[np.float64]:
+        """Pitch rate (deg/s)."""
+    @property
+    def cl(self) -> npt.NDArray[np.float64]:
+        """Lift coefficient."""
+    @property
+    def cm_ea(self) -> npt.NDArray[np.float64]:
+        """Moment coefficient about the elastic axis."""
+    @property
+    def cn(self) -> npt.NDArray[np.float64]:
+        """Normal-force coefficient."""
+    @property
+    def cn_prime(self) -> npt.NDArray[np.float64]:
+        """Lagged normal-force coefficient Cn'."""
+    @property
+    def f_a(self) -> npt.NDArray[np.float64]:
+        """Delayed separation point f_a."""
+    @property
+    def tau_v(self) -> npt.NDArray[np.float64]:
+        """Vortex time tau_v (semichords)."""
+    @property
+    def phase(self) -> npt.NDArray[np.uint8]:
+        """Flow phase code: 0 attached, 1 vortex shedding, 2 reattachment."""
+    @property
+    def summary(self) -> dict[str, Any]:
+        """Summary of the settled response: the dict of `stallflutter simulate --json`."""
+    def series(self) -> dict[str, npt.NDArray[Any]]:
+        """The time series as `{name: array}` in the order of `SERIES_FIELDS`."""
+    def __len__(self) -> int:
+        """Number of stored samples."""

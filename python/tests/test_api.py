@@ -1,0 +1,127 @@
+"""Shapes, dtypes and the case API."""
+
+from __future__ import annotations
+
+import copy
+import pickle
+
+import numpy as np
+import pytest
+
+import stallflutter as sf
+
+FLOAT_SERIES = [f for f in sf.SERIES_FIELDS if f != "phase"]
+
+
+def test_public_names():
+    for name in ["Case", "Simulation", "StallflutterError", "CaseError", "ArgumentError", "NumericalError"]:
+        assert name in sf.__all__
+        assert getattr(sf, name).__module__ == "stallflutter"
+    assert isinstance(sf.__version__, str) and sf.__version__
+    assert sf.Case.__doc__ and sf.Case.simulate.__doc__ and sf.Simulation.__doc__
+
+
+def test_array_dtypes_and_shapes():
+    sim = sf.Case.default().simulate(15.5, duration_s=4)
+    n = round(4 / 1e-3) + 1
+    assert len(sim) == n
+    for name in FLOAT_SERIES:
+        a = getattr(sim, name)
+        assert isinstance(a, np.ndarray), name
+        assert a.dtype == np.float64, name
+        assert a.ndim == 1 and a.shape == (n,), name
+        assert np.all(np.isfinite(a)), name
+    assert sim.phase.dtype == np.uint8 and sim.phase.shape == (n,)
+    assert set(np.unique(sim.phase)) <= {0, 1, 2}
+    assert 1 in sim.phase, "an LCO at 15.5 m/s sheds vortices"
+    assert sim.t[0] == 0.0 and sim.t[-1] == pytest.approx(4.0, abs=1e-12)
+    assert np.all(np.diff(sim.t) > 0)
+
+
+def test_shape_follows_dt_and_duration():
+    sim = sf.Case.default().simulate(12.0, duration_s=2.0, dt_s=0.002)
+    assert sim.t.shape == (1001,)
+    assert sim.summary["dt_s"] == 0.002 and sim.summary["duration_s"] == 2.0
+    assert sim.t[1] == pytest.approx(0.002, abs=1e-15)
+
+
+def test_default_duration_is_the_cases():
+    sim = sf.Case.default().simulate(10.0)
+    assert sim.summary["duration_s"] == sf.Case.default().to_dict()["simulation"]["duration_s"] == 20.0
+    assert len(sim) == 20001
+
+
+def test_arrays_are_read_only_and_series_dict():
+    sim = sf.Case.default().simulate(15.5, duration_s=1)
+    with pytest.raises(ValueError):
+        sim.pitch_deg[0] = 1.0
+    s = sim.series()
+    assert list(s) == list(sf.SERIES_FIELDS)
+    assert s["pitch_deg"] is sim.pitch_deg
+    assert "Simulation(samples=1001" in repr(sim)
+
+
+def test_summary_is_consistent_with_arrays():
+    sim = sf.Case.default().simulate(15.5, duration_s=4)
+    s = sim.summary
+    lo, hi = s["window_s"]
+    w = (sim.t >= lo - 1e-12) & (sim.t <= hi + 1e-12)
+    assert s["pitch_max_deg"] == pytest.approx(sim.pitch_deg[w].max(), rel=1e-12)
+    assert s["pitch_min_deg"] == pytest.approx(sim.pitch_deg[w].min(), rel=1e-12)
+    assert s["response"] in {"decaying", "lco", "growing", "diverging", "irregular"}
+
+
+def test_deterministic():
+    a = sf.Case.default().simulate(15.5, duration_s=2)
+    b = sf.Case.default().simulate(15.5, duration_s=2)
+    assert a.summary == b.summary
+    np.testing.assert_array_equal(a.cl, b.cl)
+
+
+def test_case_round_trips():
+    case = sf.Case.default()
+    d = case.to_dict()
+    assert isinstance(d, dict) and set(d) >= {"structure", "flow", "aero", "simulation", "flutter"}
+    assert sf.Case.from_dict(d) == case
+    assert sf.Case.from_toml_str(case.to_toml()) == case
+    assert sf.Case.dos_santos_2017() == case
+    assert pickle.loads(pickle.dumps(case)) == case
+    assert copy.deepcopy(case) == case
+    assert case.name and isinstance(case.description, str)
+    assert repr(case).startswith("Case(")
+    # to_dict is a copy
+    d["structure"]["chord_m"] = 1.0
+    assert case.to_dict()["structure"]["chord_m"] != 1.0
+
+
+def test_from_dict_accepts_ints_and_edits_apply():
+    d = sf.Case.default().to_dict()
+    d["flutter"]["speed_max_m_s"] = 40  # an int where the schema has a float
+    d["simulation"]["output_every"] = 10
+    case = sf.Case.from_dict(d)
+    assert case != sf.Case.default()
+    assert case.to_dict()["flutter"]["speed_max_m_s"] == 40.0
+    sim = case.simulate(12.0, duration_s=1.0)
+    assert len(sim) == 101
+
+
+def test_stability_dict():
+    st = sf.Case.default().stability(12.0)
+    assert st["speed_m_s"] == 12.0
+    assert all(len(e) == 2 for e in st["eigenvalues"])
+    assert st["modes"] and {"real", "imag", "frequency_hz", "damping_ratio"} <= set(st["modes"][0])
+
+
+def test_flutter_keys():
+    r = sf.Case.default().flutter()
+    assert set(r) == {
+        "preset_deg",
+        "aero",
+        "status",
+        "flutter_speed_m_s",
+        "reduced_velocity",
+        "frequency_hz",
+        "note",
+        "detail",
+    }
+    assert 10.0 < r["flutter_speed_m_s"] < 20.0

@@ -1,0 +1,193 @@
+"""Bad input raises ValueError subclasses with the library's messages."""
+
+from __future__ import annotations
+
+import math
+import subprocess
+
+import pytest
+
+import stallflutter as sf
+
+
+@pytest.fixture(scope="module")
+def case() -> sf.Case:
+    return sf.Case.default()
+
+
+def test_hierarchy():
+    assert issubclass(sf.StallflutterError, ValueError)
+    for cls in (sf.CaseError, sf.ArgumentError, sf.NumericalError):
+        assert issubclass(cls, sf.StallflutterError)
+        assert cls.__doc__
+
+
+def test_negative_speed(case):
+    with pytest.raises(sf.ArgumentError) as e:
+        case.simulate(-1.0)
+    assert isinstance(e.value, ValueError)
+    assert str(e.value) == "invalid `speed`: airspeed must be > 0 m/s, got -1"
+    assert e.value.field == "speed"
+    with pytest.raises(sf.ArgumentError, match="airspeed must be > 0"):
+        case.stability(-1.0)
+    with pytest.raises(sf.ArgumentError, match="airspeed must be > 0"):
+        case.stability(0.0)
+
+
+@pytest.mark.parametrize("speed", [math.nan, math.inf, 0.0])
+def test_non_finite_or_zero_speed(case, speed):
+    with pytest.raises(sf.ArgumentError, match="airspeed must be > 0"):
+        case.simulate(speed, duration_s=1)
+
+
+def test_speed_above_mach_limit(case):
+    with pytest.raises(sf.ArgumentError, match="Mach 0.7"):
+        case.simulate(300.0, duration_s=1)
+
+
+def test_speed_arguments(case):
+    with pytest.raises(sf.ArgumentError, match="not both"):
+        case.simulate(15.0, reduced_velocity=4.0)
+    with pytest.raises(sf.ArgumentError, match="give speed_m_s or reduced_velocity"):
+        case.simulate()
+    with pytest.raises(sf.ArgumentError, match="give speed_m_s or reduced_velocity"):
+        case.stability()
+    with pytest.raises(sf.ArgumentError) as e:
+        case.simulate(reduced_velocity=-2.0)
+    assert e.value.field == "reduced_velocity"
+    with pytest.raises(TypeError):
+        case.simulate("fast")  # type: ignore[arg-type]
+
+
+def test_unknown_aero(case):
+    for call in (
+        lambda: case.flutter(aero="xfoil"),
+        lambda: case.simulate(15.0, aero="xfoil"),
+        lambda: case.stability(15.0, aero="xfoil"),
+    ):
+        with pytest.raises(sf.ArgumentError, match="unknown model `xfoil`") as e:
+            call()
+        assert isinstance(e.value, ValueError)
+
+
+@pytest.mark.parametrize(
+    "kwargs",
+    [
+        {"dt_s": 0.0},
+        {"dt_s": -1e-3},
+        {"dt_s": math.nan},
+        {"duration_s": -1.0},
+        {"duration_s": math.nan},
+        {"duration_s": 0.001, "dt_s": 0.01},
+    ],
+)
+def test_bad_time_step_or_duration(case, kwargs):
+    with pytest.raises(sf.ArgumentError, match="dt") as e:
+        case.simulate(15.0, **kwargs)
+    assert e.value.field == "dt"
+
+
+@pytest.mark.parametrize("preset", [95.0, -90.0, math.nan])
+def test_bad_preset(case, preset):
+    with pytest.raises(sf.ArgumentError, match="preset must be within"):
+        case.simulate(15.0, preset_deg=preset, duration_s=1)
+    with pytest.raises(sf.ArgumentError, match="preset must be within"):
+        case.stability(15.0, preset_deg=preset)
+    with pytest.raises(sf.ArgumentError, match="preset must be within"):
+        case.flutter(preset_deg=preset)
+
+
+def test_bad_toml_syntax():
+    with pytest.raises(sf.CaseError) as e:
+        sf.Case.from_toml_str("this is = = not toml")
+    assert isinstance(e.value, ValueError)
+    assert str(e.value).startswith("case file: ")
+
+
+def test_bad_toml_value():
+    text = sf.DOS_SANTOS_2017_TOML.replace("airfoil_mass_kg = 1.5", "airfoil_mass_kg = -1.5")
+    assert text != sf.DOS_SANTOS_2017_TOML
+    with pytest.raises(sf.CaseError) as e:
+        sf.Case.from_toml_str(text)
+    assert str(e.value) == "invalid `structure.airfoil_mass_kg`: must be > 0, got -1.5"
+    assert e.value.field == "structure.airfoil_mass_kg"
+
+
+def test_unknown_toml_key():
+    text = sf.DOS_SANTOS_2017_TOML.replace("chord_m = 0.25", "chord_m = 0.25\nchrod = 1")
+    with pytest.raises(sf.CaseError, match="chrod"):
+        sf.Case.from_toml_str(text)
+
+
+def test_missing_file(tmp_path):
+    path = tmp_path / "nope.toml"
+    with pytest.raises(FileNotFoundError) as e:
+        sf.Case.from_toml(path)
+    assert not isinstance(e.value, sf.StallflutterError)
+    assert e.value.filename == str(path)
+    assert "nope.toml" in str(e.value)
+
+
+def test_bad_file_message_equals_cli(tmp_path, cli_bin, monkeypatch):
+    """A bad case file gives the CLI's message (which is the library's, prefixed by the path)."""
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "bad.toml").write_text(
+        sf.DOS_SANTOS_2017_TOML.replace("density_kg_m3 = 1.079", "density_kg_m3 = -1.0")
+    )
+    with pytest.raises(sf.CaseError) as e:
+        sf.Case.from_toml("bad.toml")
+    out = subprocess.run([str(cli_bin), "case", "check", "bad.toml"], capture_output=True, text=True)
+    assert out.returncode == 2
+    assert out.stderr.strip() == f"error: {e.value}"
+    assert str(e.value) == "bad.toml: invalid `flow.density_kg_m3`: must be > 0, got -1"
+
+
+def test_unknown_key_in_dict():
+    d = sf.Case.default().to_dict()
+    d["structure"]["chrod"] = 1.0
+    with pytest.raises(sf.CaseError) as e:
+        sf.Case.from_dict(d)
+    assert isinstance(e.value, ValueError)
+    assert "chrod" in str(e.value) and "structure" in str(e.value)
+
+
+def test_unknown_top_level_key_in_dict():
+    d = sf.Case.default().to_dict()
+    d["structur"] = {}
+    with pytest.raises(sf.CaseError, match="structur"):
+        sf.Case.from_dict(d)
+
+
+def test_missing_key_in_dict():
+    d = sf.Case.default().to_dict()
+    del d["structure"]["chord_m"]
+    with pytest.raises(sf.CaseError, match="chord_m"):
+        sf.Case.from_dict(d)
+
+
+def test_wrong_type_in_dict():
+    d = sf.Case.default().to_dict()
+    d["flow"]["density_kg_m3"] = "dense"
+    with pytest.raises(sf.CaseError, match="flow.density_kg_m3"):
+        sf.Case.from_dict(d)
+
+
+def test_nan_in_dict_names_the_field():
+    d = sf.Case.default().to_dict()
+    d["flow"]["density_kg_m3"] = math.nan
+    with pytest.raises(sf.CaseError) as e:
+        sf.Case.from_dict(d)
+    assert str(e.value) == "invalid `flow.density_kg_m3`: must be a finite number, got NaN"
+    assert e.value.field == "flow.density_kg_m3"
+
+
+def test_inconsistent_case_in_dict():
+    d = sf.Case.default().to_dict()
+    d["structure"]["cg_offset"] = 1.3
+    with pytest.raises(sf.CaseError, match="positive definite"):
+        sf.Case.from_dict(d)
+
+
+def test_from_dict_needs_a_mapping():
+    with pytest.raises(TypeError):
+        sf.Case.from_dict([1, 2, 3])  # type: ignore[arg-type]

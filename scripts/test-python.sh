@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# Build the CLI and the Python package, then run the Python tests against the CLI.
+#
+# Usable from any directory and on a fresh clone: builds `stallflutter` (release), creates
+# or reuses the virtual environment target/pyvenv, installs pytest, numpy and the package
+# (`pip install ./python`, which builds the extension with maturin), and runs pytest.
+# Exits non-zero if any step or test fails.
+set -euo pipefail
+
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$root"
+
+python="${PYTHON:-python3}"
+venv="$root/target/pyvenv"
+
+echo "== building the CLI (cargo build --release -p stallflutter-cli)"
+cargo build --release -p stallflutter-cli
+
+echo "== virtual environment $venv"
+if [[ ! -x "$venv/bin/python" ]] || ! "$venv/bin/python" -c 'import sys' 2>/dev/null; then
+    rm -rf "$venv"
+    mkdir -p "$root/target"
+    "$python" -m venv "$venv"
+fi
+vpy="$venv/bin/python"
+export PIP_DISABLE_PIP_VERSION_CHECK=1
+"$vpy" -m pip install --quiet pytest numpy
+
+echo "== installing the package (pip install ./python)"
+"$vpy" -m pip install --quiet --force-reinstall --no-deps ./python
+
+echo "== pytest"
+export STALLFLUTTER_BIN="${STALLFLUTTER_BIN:-$root/target/release/stallflutter}"
+# Run from the repository root so the tests import the installed package, never the source
+# folder python/stallflutter (which has no compiled extension).
+"$vpy" -m pytest python/tests -q -p no:cacheprovider
