@@ -1,7 +1,7 @@
 //! The `Case` class: a validated case and the analyses run on it.
 
 use crate::convert::{airspeed, model, preset, to_py};
-use crate::errors::{case_err, case_err_prefixed, run_err};
+use crate::errors::{case_err, case_err_prefixed, run_err, schema_err};
 use crate::simulation::PySimulation;
 use pyo3::exceptions::{PyFileNotFoundError, PyOSError, PyTypeError};
 use pyo3::prelude::*;
@@ -23,6 +23,25 @@ use std::path::PathBuf;
 #[derive(Debug, Clone, PartialEq)]
 pub struct PyCase {
     pub(crate) inner: Case,
+}
+
+/// The `OSError` subclass Python's `open()` would raise for `e` on `path` (errno, message and
+/// `filename` set).
+fn os_error(py: Python<'_>, e: &std::io::Error, path: &str) -> PyErr {
+    let errno = e.raw_os_error();
+    let strerror = errno
+        .and_then(|n| {
+            py.import("os")
+                .and_then(|os| os.getattr("strerror")?.call1((n,))?.extract::<String>())
+                .ok()
+        })
+        .unwrap_or_else(|| e.to_string());
+    let args = (errno.unwrap_or(0), strerror, path.to_string());
+    match e.kind() {
+        std::io::ErrorKind::NotFound => PyFileNotFoundError::new_err(args),
+        // OSError picks the subclass (IsADirectoryError, PermissionError, ...) from errno.
+        _ => PyOSError::new_err(args),
+    }
 }
 
 impl PyCase {
@@ -58,18 +77,9 @@ impl PyCase {
     #[staticmethod]
     fn from_toml(py: Python<'_>, path: PathBuf) -> PyResult<Self> {
         let shown = path.display().to_string();
-        let text = std::fs::read_to_string(&path).map_err(|e| {
-            let args = (
-                e.raw_os_error().unwrap_or(0),
-                format!("cannot read case file: {e}"),
-                shown.clone(),
-            );
-            match e.kind() {
-                std::io::ErrorKind::NotFound => PyFileNotFoundError::new_err(args),
-                _ => PyOSError::new_err(args),
-            }
-        })?;
-        let case = Case::from_toml_str(&text).map_err(|e| case_err_prefixed(py, e, Some(&shown)))?;
+        let text = std::fs::read_to_string(&path).map_err(|e| os_error(py, &e, &shown))?;
+        let case =
+            Case::from_toml_str(&text).map_err(|e| case_err_prefixed(py, e, Some(&shown)))?;
         Ok(Self { inner: case })
     }
 
@@ -97,12 +107,11 @@ impl PyCase {
         let case: Case = serde_path_to_error::deserialize(&mut de).map_err(|e| {
             let path = e.path().to_string();
             let inner = e.into_inner();
-            let msg = if path == "." || path.is_empty() {
-                format!("case dict: {inner}")
+            if path == "." || path.is_empty() {
+                schema_err(py, format!("case dict: {inner}"), None)
             } else {
-                format!("case dict at `{path}`: {inner}")
-            };
-            case_err(py, Error::Parse(msg))
+                schema_err(py, format!("case dict at `{path}`: {inner}"), Some(&path))
+            }
         })?;
         Self::validated(py, case, None)
     }
@@ -148,7 +157,10 @@ impl PyCase {
     ///     `aero`, `status` (`"flutter"`, `"non-smooth"` or `"none"`),
     ///     `flutter_speed_m_s`, `reduced_velocity`, `frequency_hz` (`None` unless
     ///     `status == "flutter"`), `note` and `detail` (the full outcome).
-    #[pyo3(signature = (preset_deg = Some(0.0), aero = Some("bl")))]
+    #[pyo3(
+        signature = (preset_deg = Some(0.0), aero = Some("bl")),
+        text_signature = "($self, preset_deg=0.0, aero='bl')"
+    )]
     fn flutter<'py>(
         &self,
         py: Python<'py>,
@@ -157,9 +169,7 @@ impl PyCase {
     ) -> PyResult<Bound<'py, PyAny>> {
         let m = model(py, &self.inner, aero)?;
         let p = preset(&self.inner, preset_deg);
-        let report = py
-            .detach(|| m.flutter(p))
-            .map_err(|e| run_err(py, e))?;
+        let report = py.detach(|| m.flutter(p)).map_err(|e| run_err(py, e))?;
         to_py(py, &report.record())
     }
 
@@ -178,14 +188,18 @@ impl PyCase {
     /// Returns:
     ///     `Simulation` with 1-D numpy time series and `summary`, the dict printed by
     ///     `stallflutter simulate --json`.
-    #[pyo3(signature = (
-        speed_m_s = None,
-        preset_deg = Some(0.0),
-        duration_s = None,
-        dt_s = None,
-        aero = Some("bl"),
-        reduced_velocity = None,
-    ))]
+    #[pyo3(
+        signature = (
+            speed_m_s = None,
+            preset_deg = Some(0.0),
+            duration_s = None,
+            dt_s = None,
+            aero = Some("bl"),
+            reduced_velocity = None,
+        ),
+        text_signature = "($self, speed_m_s=None, preset_deg=0.0, duration_s=None, dt_s=None, \
+                          aero='bl', reduced_velocity=None)"
+    )]
     #[allow(clippy::too_many_arguments)]
     fn simulate(
         &self,
@@ -230,7 +244,10 @@ impl PyCase {
     /// Returns:
     ///     dict with `speed_m_s`, `alpha_deg`, `pitch_deg`, `plunge_hb`, `eigenvalues`
     ///     (list of `[re, im]`), `modes` (list of dicts), `real_eigenvalues` and `nonsmooth`.
-    #[pyo3(signature = (speed_m_s = None, preset_deg = Some(0.0), aero = Some("bl"), reduced_velocity = None))]
+    #[pyo3(
+        signature = (speed_m_s = None, preset_deg = Some(0.0), aero = Some("bl"), reduced_velocity = None),
+        text_signature = "($self, speed_m_s=None, preset_deg=0.0, aero='bl', reduced_velocity=None)"
+    )]
     fn stability<'py>(
         &self,
         py: Python<'py>,

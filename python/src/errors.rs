@@ -82,6 +82,12 @@ pub(crate) fn case_err_prefixed(py: Python<'_>, e: Error, prefix: Option<&str>) 
     with_field(py, err, field_of(&e))
 }
 
+/// A `CaseError` for a case that does not match the schema (unknown or missing key, wrong
+/// type); `field` is the dotted path of the key where known.
+pub(crate) fn schema_err(py: Python<'_>, msg: String, field: Option<&str>) -> PyErr {
+    with_field(py, CaseError::new_err(msg), field)
+}
+
 /// A library error raised by a run on a valid case: invalid values are the call's arguments
 /// (`ArgumentError`), numerical failures are `NumericalError`.
 pub(crate) fn run_err(py: Python<'_>, e: Error) -> PyErr {

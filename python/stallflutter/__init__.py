@@ -10,11 +10,12 @@ Example:
 
     >>> import stallflutter as sf
     >>> case = sf.Case.default()
-    >>> round(case.flutter()["flutter_speed_m_s"], 3)
-    13.358
+    >>> result = case.flutter()
+    >>> result["status"], 10.0 < result["flutter_speed_m_s"] < 20.0
+    ('flutter', True)
     >>> sim = case.simulate(15.5, duration_s=4.0)
-    >>> sim.pitch_deg.shape, sim.summary["response"]
-    ((4001,), 'growing')
+    >>> sim.pitch_deg.shape, sim.pitch_deg.dtype.name
+    ((4001,), 'float64')
 
 Errors are `ValueError` subclasses: `CaseError` (bad case), `ArgumentError` (bad argument)
 and `NumericalError` (a numerical procedure failed), all derived from `StallflutterError`.

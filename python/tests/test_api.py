@@ -125,3 +125,10 @@ def test_flutter_keys():
         "detail",
     }
     assert 10.0 < r["flutter_speed_m_s"] < 20.0
+
+
+def test_package_docstring_example():
+    import doctest
+
+    failures, tried = doctest.testmod(sf, verbose=False, report=True)
+    assert tried >= 5 and failures == 0

@@ -125,7 +125,10 @@ def test_missing_file(tmp_path):
         sf.Case.from_toml(path)
     assert not isinstance(e.value, sf.StallflutterError)
     assert e.value.filename == str(path)
-    assert "nope.toml" in str(e.value)
+    assert e.value.errno == 2
+    assert str(e.value) == f"[Errno 2] No such file or directory: {str(path)!r}"
+    with pytest.raises(IsADirectoryError):
+        sf.Case.from_toml(tmp_path)
 
 
 def test_bad_file_message_equals_cli(tmp_path, cli_bin, monkeypatch):
@@ -149,6 +152,8 @@ def test_unknown_key_in_dict():
         sf.Case.from_dict(d)
     assert isinstance(e.value, ValueError)
     assert "chrod" in str(e.value) and "structure" in str(e.value)
+    assert str(e.value).startswith("case dict at `structure.chrod`: unknown field `chrod`")
+    assert e.value.field == "structure.chrod"
 
 
 def test_unknown_top_level_key_in_dict():

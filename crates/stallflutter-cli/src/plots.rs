@@ -166,43 +166,47 @@ where
                 .map_err(|e| anyhow!("plot: {e:?}"))?,
         };
         let mark = s.mark;
-        let anno = anno.label(&s.name);
-        match (s.line, mark) {
-            (Line::None, Mark::Triangle) => {
-                anno.legend(move |(x, y)| TriangleMarker::new((x + 11, y), 5, c.stroke_width(2)));
-            }
-            (Line::None, Mark::Square) => {
-                anno.legend(move |(x, y)| {
-                    Rectangle::new([(x + 7, y - 4), (x + 15, y + 4)], c.stroke_width(2))
-                });
-            }
-            (Line::None, Mark::Cross) => {
-                anno.legend(move |(x, y)| Cross::new((x + 11, y), 4, c.stroke_width(2)));
-            }
-            (Line::None, Mark::Dot) => {
-                anno.legend(move |(x, y)| Circle::new((x + 11, y), 2, c.filled()));
-            }
-            (Line::None, _) => {
-                anno.legend(move |(x, y)| Circle::new((x + 11, y), 4, c.stroke_width(2)));
-            }
-            (Line::Solid, _) => {
-                anno.legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], st));
-            }
-            (Line::Dashed, _) => {
-                anno.legend(move |(x, y)| {
-                    EmptyElement::at((x, y))
-                        + PathElement::new(vec![(0, 0), (8, 0)], st)
-                        + PathElement::new(vec![(13, 0), (21, 0)], st)
-                });
-            }
-            (Line::Dotted, _) => {
-                anno.legend(move |(x, y)| {
-                    EmptyElement::at((x, y))
-                        + PathElement::new(vec![(0, 0), (2, 0)], st)
-                        + PathElement::new(vec![(6, 0), (8, 0)], st)
-                        + PathElement::new(vec![(12, 0), (14, 0)], st)
-                        + PathElement::new(vec![(18, 0), (20, 0)], st)
-                });
+        if !s.name.is_empty() {
+            let anno = anno.label(&s.name);
+            match (s.line, mark) {
+                (Line::None, Mark::Triangle) => {
+                    anno.legend(move |(x, y)| {
+                        TriangleMarker::new((x + 11, y), 5, c.stroke_width(2))
+                    });
+                }
+                (Line::None, Mark::Square) => {
+                    anno.legend(move |(x, y)| {
+                        Rectangle::new([(x + 7, y - 4), (x + 15, y + 4)], c.stroke_width(2))
+                    });
+                }
+                (Line::None, Mark::Cross) => {
+                    anno.legend(move |(x, y)| Cross::new((x + 11, y), 4, c.stroke_width(2)));
+                }
+                (Line::None, Mark::Dot) => {
+                    anno.legend(move |(x, y)| Circle::new((x + 11, y), 2, c.filled()));
+                }
+                (Line::None, _) => {
+                    anno.legend(move |(x, y)| Circle::new((x + 11, y), 4, c.stroke_width(2)));
+                }
+                (Line::Solid, _) => {
+                    anno.legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], st));
+                }
+                (Line::Dashed, _) => {
+                    anno.legend(move |(x, y)| {
+                        EmptyElement::at((x, y))
+                            + PathElement::new(vec![(0, 0), (8, 0)], st)
+                            + PathElement::new(vec![(13, 0), (21, 0)], st)
+                    });
+                }
+                (Line::Dotted, _) => {
+                    anno.legend(move |(x, y)| {
+                        EmptyElement::at((x, y))
+                            + PathElement::new(vec![(0, 0), (2, 0)], st)
+                            + PathElement::new(vec![(6, 0), (8, 0)], st)
+                            + PathElement::new(vec![(12, 0), (14, 0)], st)
+                            + PathElement::new(vec![(18, 0), (20, 0)], st)
+                    });
+                }
             }
         }
         if mark != Mark::None {

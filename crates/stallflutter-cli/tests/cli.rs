@@ -226,3 +226,107 @@ fn a_diverging_run_is_reported_and_writes_no_nan() {
     let csv = std::fs::read_to_string(dir.join("timeseries.csv")).unwrap();
     assert!(!csv.to_lowercase().contains("nan") && !csv.contains("inf"));
 }
+
+#[test]
+fn sweep_output_is_identical_for_one_and_two_threads() {
+    let run_with = |threads: &str, dir: &PathBuf| {
+        let out = bin()
+            .env("RAYON_NUM_THREADS", threads)
+            .args([
+                "sweep",
+                "--speeds",
+                "12:15:1",
+                "--preset",
+                "0",
+                "--preset",
+                "11.5",
+                "--duration",
+                "6",
+                "--out",
+                dir.to_str().unwrap(),
+                "--json",
+            ])
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        (
+            out.stdout,
+            std::fs::read(dir.join("bifurcation.csv")).unwrap(),
+        )
+    };
+    let (j1, c1) = run_with("1", &tmpdir("sw1"));
+    let (j2, c2) = run_with("2", &tmpdir("sw2"));
+    assert_eq!(j1, j2);
+    assert_eq!(c1, c2);
+    let csv = String::from_utf8(c1).unwrap();
+    assert!(csv.starts_with(
+        "preset_deg,speed_m_s,branch,pitch_max_deg,pitch_min_deg,plunge_max_mm,plunge_min_mm,frequency_hz,response"
+    ));
+    // 4 speeds x 2 presets x 3 branches.
+    assert_eq!(csv.lines().count(), 1 + 24);
+}
+
+#[test]
+fn reproduce_writes_figures_data_summary_and_report() {
+    let dir = tmpdir("repro");
+    let out = run(&[
+        "reproduce",
+        "--out",
+        dir.to_str().unwrap(),
+        "--speed-step",
+        "1",
+        "--duration",
+        "6",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    assert!(s["linear_flutter_speed_m_s"].as_f64().unwrap() > 10.0);
+    assert_eq!(s["presets"].as_array().unwrap().len(), 5);
+    for p in s["presets"].as_array().unwrap() {
+        for k in [
+            "preset_deg",
+            "onset_speed_m_s",
+            "onset_type",
+            "max_pitch_pp_deg",
+        ] {
+            assert!(p.get(k).is_some(), "{k}");
+        }
+    }
+    // Fig. 16: presets 0-20 deg in 0.5 deg steps.
+    assert_eq!(s["fig16"].as_array().unwrap().len(), 41);
+    assert!(s["fig16"][0]["ratio_eigen"].as_f64().unwrap() == 1.0);
+    for c in s["paper_checks"].as_array().unwrap() {
+        for k in ["statement", "expected", "measured", "agrees"] {
+            assert!(c.get(k).is_some(), "{k}");
+        }
+    }
+    let report = std::fs::read_to_string(dir.join("report.html")).unwrap();
+    assert!(report.contains("<svg") && report.contains("the paper says"));
+    for stem in [
+        "fig05_time_histories",
+        "fig08_bifurcation_0deg",
+        "fig16_onset_vs_preset",
+        "fig06_pitch_spectra_0deg",
+    ] {
+        for ext in ["svg", "png"] {
+            let p = dir.join(format!("{stem}.{ext}"));
+            assert!(
+                std::fs::metadata(&p)
+                    .map(|m| m.len() > 1000)
+                    .unwrap_or(false),
+                "{}",
+                p.display()
+            );
+        }
+    }
+    assert!(dir.join("bifurcation.csv").exists());
+}

@@ -7,8 +7,7 @@
 //! rate `sigma` (1/s) is the least-squares slope of `ln(peak-to-peak)` over the cycles. Classes:
 //!
 //! * `diverging` – the run stopped on a non-finite state or a displacement limit;
-//! * `decaying` – at rest (pitch and plunge peak-to-peak below 1e-6 deg / 1e-6 mm, unless the
-//!   envelope grows, which is `growing`), or the
+//! * `decaying` – at rest (pitch and plunge peak-to-peak below 1e-6 deg / 1e-6 mm), or the
 //!   envelope shrinks by more than 5 % over the window (`sigma * T < -0.05`) and fewer than
 //!   20 % of the cycles are larger than the one before;
 //! * `growing` – the envelope grows by more than 5 % over the window with more than 80 % of
@@ -343,11 +342,8 @@ fn classify(
         return ResponseClass::Diverging;
     }
     if pitch_pp < 1e-6 && plunge_pp < 1e-6 {
-        return if sigma.is_some_and(|g| g > 0.0) {
-            ResponseClass::Growing
-        } else {
-            ResponseClass::Decaying
-        };
+        // At rest to within 1e-6 deg / mm: what remains is rounding noise.
+        return ResponseClass::Decaying;
     }
     let (Some(sigma), true) = (sigma, cyc.len() >= 3) else {
         // Not oscillating: decaying if the second half moves much less than the first.
