@@ -45,9 +45,8 @@ fn os_error(py: Python<'_>, e: &std::io::Error, path: &str) -> PyErr {
 }
 
 impl PyCase {
-    fn validated(py: Python<'_>, case: Case, prefix: Option<&str>) -> PyResult<Self> {
-        case.validate()
-            .map_err(|e| case_err_prefixed(py, e, prefix))?;
+    fn validated(py: Python<'_>, case: Case) -> PyResult<Self> {
+        case.validate().map_err(|e| case_err(py, e))?;
         Ok(Self { inner: case })
     }
 }
@@ -71,13 +70,18 @@ impl PyCase {
 
     /// Read and validate a TOML case file.
     ///
-    /// Raises `FileNotFoundError` if the file does not exist, `OSError` if it cannot be
-    /// read, and `CaseError` (message prefixed with the path, like the CLI) if it is not a
-    /// valid case.
+    /// Raises `FileNotFoundError` if the file does not exist, another `OSError` if it cannot
+    /// be read, and `CaseError` (message prefixed with the path, like the CLI) if it is not
+    /// UTF-8 text or not a valid case.
     #[staticmethod]
     fn from_toml(py: Python<'_>, path: PathBuf) -> PyResult<Self> {
         let shown = path.display().to_string();
-        let text = std::fs::read_to_string(&path).map_err(|e| os_error(py, &e, &shown))?;
+        let text = std::fs::read_to_string(&path).map_err(|e| match e.kind() {
+            std::io::ErrorKind::InvalidData => {
+                schema_err(py, format!("{shown}: case file is not valid UTF-8"), None)
+            }
+            _ => os_error(py, &e, &shown),
+        })?;
         let case =
             Case::from_toml_str(&text).map_err(|e| case_err_prefixed(py, e, Some(&shown)))?;
         Ok(Self { inner: case })
@@ -113,7 +117,7 @@ impl PyCase {
                 schema_err(py, format!("case dict at `{path}`: {inner}"), Some(&path))
             }
         })?;
-        Self::validated(py, case, None)
+        Self::validated(py, case)
     }
 
     /// The case as a dict with the layout of the TOML file (a deep copy; editing it does

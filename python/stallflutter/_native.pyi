@@ -51,7 +51,7 @@ class Case:
         """Read and validate a TOML case file.
 
         Raises `FileNotFoundError` if it does not exist, `OSError` if it cannot be read and
-        `CaseError` (message prefixed with the path) if it is not a valid case.
+        `CaseError` (message prefixed with the path) if it is not UTF-8 or not a valid case.
         """
     @staticmethod
     def from_toml_str(text: str) -> Case:

@@ -14,7 +14,14 @@ FLOAT_SERIES = [f for f in sf.SERIES_FIELDS if f != "phase"]
 
 
 def test_public_names():
-    for name in ["Case", "Simulation", "StallflutterError", "CaseError", "ArgumentError", "NumericalError"]:
+    for name in [
+        "Case",
+        "Simulation",
+        "StallflutterError",
+        "CaseError",
+        "ArgumentError",
+        "NumericalError",
+    ]:
         assert name in sf.__all__
         assert getattr(sf, name).__module__ == "stallflutter"
     assert isinstance(sf.__version__, str) and sf.__version__
@@ -47,7 +54,9 @@ def test_shape_follows_dt_and_duration():
 
 def test_default_duration_is_the_cases():
     sim = sf.Case.default().simulate(10.0)
-    assert sim.summary["duration_s"] == sf.Case.default().to_dict()["simulation"]["duration_s"] == 20.0
+    assert (
+        sim.summary["duration_s"] == sf.Case.default().to_dict()["simulation"]["duration_s"] == 20.0
+    )
     assert len(sim) == 20001
 
 

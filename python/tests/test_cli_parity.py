@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import csv
 import math
+import subprocess
 from pathlib import Path
 
 import numpy as np
@@ -21,7 +22,7 @@ def assert_identical(py: object, cli: object, path: str = "") -> None:
             assert_identical(py[k], cli[k], f"{path}.{k}")
     elif isinstance(cli, list):
         assert isinstance(py, list) and len(py) == len(cli), path
-        for i, (a, b) in enumerate(zip(py, cli)):
+        for i, (a, b) in enumerate(zip(py, cli, strict=True)):
             assert_identical(a, b, f"{path}[{i}]")
     elif isinstance(cli, float):
         assert isinstance(py, float), path
@@ -84,7 +85,10 @@ def test_simulate_options_equal_cli(cli_json, args, kwargs):
     [
         (["--speed", "12"], {"speed_m_s": 12.0}),
         (["--speed", "16", "--preset", "6"], {"speed_m_s": 16.0, "preset_deg": 6.0}),
-        (["--reduced-velocity", "3", "--aero", "bl-attached"], {"reduced_velocity": 3.0, "aero": "bl-attached"}),
+        (
+            ["--reduced-velocity", "3", "--aero", "bl-attached"],
+            {"reduced_velocity": 3.0, "aero": "bl-attached"},
+        ),
     ],
 )
 def test_stability_equals_cli(cli_json, args, kwargs):
@@ -109,18 +113,34 @@ def test_defaults_come_from_the_case_like_the_cli(cli_json, tmp_path):
     assert_identical(sim.summary, cli)
     assert len(sim) == 1001 and sim.summary["duration_s"] == 2.5
 
-    assert_identical(case.flutter(preset_deg=None, aero=None), cli_json("flutter", str(path))["results"][0])
-    assert_identical(case.stability(14.0, preset_deg=None, aero=None), cli_json("stability", str(path), "--speed", "14"))
+    assert_identical(
+        case.flutter(preset_deg=None, aero=None), cli_json("flutter", str(path))["results"][0]
+    )
+    assert_identical(
+        case.stability(14.0, preset_deg=None, aero=None),
+        cli_json("stability", str(path), "--speed", "14"),
+    )
 
     # Explicit arguments override the case, as CLI flags do.
-    cli = cli_json("simulate", str(path), "--speed", "15.5", "--duration", "1", "--dt", "0.001", "--preset", "0", "--aero", "bl")
+    cli = cli_json(
+        "simulate",
+        str(path),
+        "--speed",
+        "15.5",
+        "--duration",
+        "1",
+        "--dt",
+        "0.001",
+        "--preset",
+        "0",
+        "--aero",
+        "bl",
+    )
     assert_identical(case.simulate(15.5, duration_s=1.0, dt_s=0.001).summary, cli)
 
 
 def test_time_series_equal_cli_csv(cli_bin, tmp_path):
     """The arrays hold the values the CLI writes to timeseries.csv (printed with 11 digits)."""
-    import subprocess
-
     out = tmp_path / "run"
     subprocess.run(
         [str(cli_bin), "simulate", "--speed", "15.5", "--duration", "1", "--out", str(out)],
@@ -140,7 +160,9 @@ def test_time_series_equal_cli_csv(cli_bin, tmp_path):
             np.testing.assert_array_equal(sim.phase, expected)
         else:
             expected = np.array([float(r[col]) for r in rows])
-            np.testing.assert_allclose(getattr(sim, field), expected, rtol=1e-10, atol=0, err_msg=field)
+            np.testing.assert_allclose(
+                getattr(sim, field), expected, rtol=1e-10, atol=0, err_msg=field
+            )
 
 
 def test_case_file_equals_embedded_case(repo_root: Path):
@@ -154,6 +176,8 @@ def test_case_file_equals_embedded_case(repo_root: Path):
 def test_reduced_velocity_reference():
     case = sf.Case.default()
     r = case.flutter()
-    assert math.isclose(r["flutter_speed_m_s"] / case.b_omega_pitch_m_s, r["reduced_velocity"], rel_tol=1e-15)
+    assert math.isclose(
+        r["flutter_speed_m_s"] / case.b_omega_pitch_m_s, r["reduced_velocity"], rel_tol=1e-15
+    )
     by_v = case.simulate(reduced_velocity=5.0, duration_s=1.0).summary
     assert math.isclose(by_v["speed_m_s"], 5.0 * case.b_omega_pitch_m_s, rel_tol=1e-15)

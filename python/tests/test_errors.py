@@ -131,6 +131,13 @@ def test_missing_file(tmp_path):
         sf.Case.from_toml(tmp_path)
 
 
+def test_binary_file(tmp_path):
+    path = tmp_path / "binary.toml"
+    path.write_bytes(b"\xff\xfe\x00")
+    with pytest.raises(sf.CaseError, match="not valid UTF-8"):
+        sf.Case.from_toml(path)
+
+
 def test_bad_file_message_equals_cli(tmp_path, cli_bin, monkeypatch):
     """A bad case file gives the CLI's message (which is the library's, prefixed by the path)."""
     monkeypatch.chdir(tmp_path)
@@ -139,7 +146,9 @@ def test_bad_file_message_equals_cli(tmp_path, cli_bin, monkeypatch):
     )
     with pytest.raises(sf.CaseError) as e:
         sf.Case.from_toml("bad.toml")
-    out = subprocess.run([str(cli_bin), "case", "check", "bad.toml"], capture_output=True, text=True)
+    out = subprocess.run(
+        [str(cli_bin), "case", "check", "bad.toml"], capture_output=True, text=True
+    )
     assert out.returncode == 2
     assert out.stderr.strip() == f"error: {e.value}"
     assert str(e.value) == "bad.toml: invalid `flow.density_kg_m3`: must be > 0, got -1"

@@ -28,28 +28,34 @@ def test_counter_advances_during_simulate():
     def run(duration_s: float) -> tuple[int, int, float]:
         before = counter
         t0 = time.perf_counter()
-        case.simulate(10.0, duration_s=duration_s)
+        # An LCO: bounded, so the run never decays into (slow) subnormal floats.
+        case.simulate(15.5, duration_s=duration_s)
         return before, counter, time.perf_counter() - t0
 
     counting = threading.Thread(target=count, daemon=True)
     counting.start()
     try:
+        # The counter's free-running rate, measured while this thread sleeps (GIL released).
         time.sleep(0.05)
+        c0, t0 = counter, time.perf_counter()
+        time.sleep(0.2)
+        rate = (counter - c0) / (time.perf_counter() - t0)
         # Long enough that a run holding the GIL would block the counter for many switch
-        # intervals (5 ms): grow the run until it takes at least 0.3 s.
-        duration = 100.0
+        # intervals (5 ms each): grow the run until it takes at least 0.3 s.
+        duration = 200.0
         while True:
             before, after, elapsed = run(duration)
             if elapsed >= 0.3 or duration >= 1e5:
                 break
-            duration *= 4
+            duration *= 2
     finally:
         stop.set()
         counting.join()
-    # With the GIL held the counter could move only at the call's entry and exit; released, it
-    # runs freely for the whole call (millions of increments per second).
     assert elapsed >= 0.3
-    assert after - before > 10_000, (after - before, elapsed)
+    # Holding the GIL, the counter could only move during a switch interval or two around the
+    # call's entry and exit (~0.01 s worth of counting, ~3 % of the call); released, it runs
+    # for the whole call.
+    assert after - before > 0.25 * rate * elapsed, (after - before, rate, elapsed)
 
 
 def test_threads_run_simulations_concurrently():

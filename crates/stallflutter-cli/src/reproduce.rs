@@ -920,11 +920,21 @@ pub fn reproduce(model: &Model, out: &Path, opt: &ReproduceOptions) -> Result<Va
     checks.push(check(
         "Zero preset: LCOs grow smoothly from the onset (Fig. 8)",
         "smooth onset",
-        format!(
-            "{:?} at {:?} m/s",
-            o0.map(|o| o.kind),
-            o0.map(|o| o.speed_m_s)
-        ),
+        match o0 {
+            Some(o) => format!(
+                "{} onset at {} m/s (pp² extrapolates to zero at {})",
+                if o.kind == OnsetType::Smooth {
+                    "smooth"
+                } else {
+                    "jump"
+                },
+                o.speed_m_s,
+                o.extrapolated_zero_m_s
+                    .map(|z| format!("{z:.2} m/s"))
+                    .unwrap_or("-".into())
+            ),
+            None => "no onset in the sweep".into(),
+        },
         o0.is_some_and(|o| o.kind == OnsetType::Smooth),
         "criterion in docs/model.md (pp^2 extrapolates to zero at the onset, no hysteresis)",
     ));
@@ -977,11 +987,10 @@ pub fn reproduce(model: &Model, out: &Path, opt: &ReproduceOptions) -> Result<Va
         checks.push(check(
             &format!("Preset {p} deg: onset type (Figs. 11-12)"),
             want,
-            format!(
-                "{} at {:?} m/s",
-                got.unwrap_or("no onset in 8-20 m/s"),
-                o.map(|o| o.speed_m_s)
-            ),
+            match o {
+                Some(o) => format!("{} at {} m/s", got.unwrap_or("-"), o.speed_m_s),
+                None => "no onset in the sweep".into(),
+            },
             got == Some(want),
             "",
         ));
@@ -994,8 +1003,8 @@ pub fn reproduce(model: &Model, out: &Path, opt: &ReproduceOptions) -> Result<Va
         "12.5 deg preset has the largest peak-to-peak pitch LCOs among the presets (Sec. 4)",
         "12.5 deg",
         format!(
-            "largest at {:?} deg ({})",
-            best,
+            "largest at {} deg ({})",
+            best.map(|b| b.to_string()).unwrap_or("-".into()),
             onset_rows
                 .iter()
                 .map(|r| format!("{}: {:.1}", r.0, r.2))
@@ -1009,12 +1018,19 @@ pub fn reproduce(model: &Model, out: &Path, opt: &ReproduceOptions) -> Result<Va
         pp_at(&rows, p, BranchKind::Fresh, speeds[0]).map(|q| (q.oscillates(), q.pitch_pp_deg()))
     };
     let (l175, l195) = (low(17.5), low(19.5));
+    let desc = |l: Option<(bool, f64)>| match l {
+        Some((true, pp)) => format!("oscillates ({pp:.2} deg pp)"),
+        Some((false, _)) => "decays".to_string(),
+        None => "-".to_string(),
+    };
     checks.push(check(
         "17.5 and 19.5 deg: small oscillations even at low airspeed (Sec. 4)",
         "persistent small oscillations at the lowest airspeed",
         format!(
-            "at {} m/s: 17.5 deg {:?}, 19.5 deg {:?} (oscillates, pitch pp deg)",
-            speeds[0], l175, l195
+            "at {} m/s: 17.5 deg {}, 19.5 deg {}",
+            speeds[0],
+            desc(l175),
+            desc(l195)
         ),
         l175.is_some_and(|x| x.0) && l195.is_some_and(|x| x.0),
         "",
