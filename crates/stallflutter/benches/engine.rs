@@ -1,9 +1,10 @@
 //! Benchmarks of the hot paths: one converged 20 s simulation of the default case at 15.5 m/s
 //! (target <= 20 ms), one flutter-speed search at zero preset (target <= 5 ms), and the
-//! right-hand side and Jacobian they are built from.
+//! right-hand side and Jacobian they are built from, and a small parallel bifurcation sweep.
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use stallflutter::aero::Branch;
 use stallflutter::stability::{equilibrium, jacobian};
+use stallflutter::sweep::{sweep, BranchKind, SweepOptions};
 use stallflutter::system::MAX_STATES;
 use stallflutter::{AeroKind, Case, Model};
 
@@ -31,6 +32,20 @@ fn benches(c: &mut Criterion) {
     c.bench_function("flutter_search_preset5_bl", |b| {
         b.iter(|| model.flutter(black_box(5.0)).expect("flutter"))
     });
+    // A small bifurcation sweep: 5 airspeeds x 1 preset x 3 branches = 15 runs of 20 s, in
+    // parallel on the machine's cores.
+    let sw = SweepOptions {
+        speeds: vec![12.0, 13.0, 14.0, 15.0, 16.0],
+        presets: vec![11.5],
+        branches: vec![BranchKind::Up, BranchKind::Down, BranchKind::Fresh],
+        sim: model.sim_options(),
+    };
+    let mut group = c.benchmark_group("sweep");
+    group.sample_size(10);
+    group.bench_function("sweep_15_runs_11.5deg", |b| {
+        b.iter(|| sweep(&model, black_box(&sw), &|| {}).expect("sweep"))
+    });
+    group.finish();
     let sys = model.system(15.5, 0.0).expect("system");
     let (y, mode) = sys.initial_state(0.0, 0.02, 0.0, 0.0);
     c.bench_function("rhs_bl", |b| {

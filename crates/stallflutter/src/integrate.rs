@@ -372,6 +372,13 @@ pub fn simulate_from<A: AeroModel>(
             break;
         }
         y = y_new;
+        // Flush values below 1e-250 to zero: a long decay would otherwise reach subnormal
+        // numbers, whose arithmetic is ~25x slower; the change is far below any tolerance.
+        for v in y[..n].iter_mut() {
+            if v.abs() < 1e-250 {
+                *v = 0.0;
+            }
+        }
         steps = k;
         // Loads and alpha' at the step's end with the step's (advanced) mode, then the mode
         // update from the step's start over dt = h (it advances tau_v itself).

@@ -1,0 +1,10 @@
+#!/usr/bin/env bash
+# All tests: the Rust workspace (library, CLI) and the Python bindings.
+# Usable from any directory and on a fresh clone; needs cargo and python3 (>= 3.10) with venv.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$root"
+echo "== Rust: cargo test --workspace --release"
+cargo test --workspace --release
+echo "== Python: scripts/test-python.sh"
+bash "$root/scripts/test-python.sh"
