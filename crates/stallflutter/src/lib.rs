@@ -35,6 +35,7 @@ pub use case::{AeroKind, Case};
 pub use error::{Error, Result};
 
 use aero::beddoes_leishman::{BeddoesLeishman, BlOptions, BlVariant};
+use aero::AnyAero;
 use case::{DampingScaling, LiftTangential, PlungeLength, PlungeStiffness};
 use integrate::{Initial, SimOptions, Simulation};
 use serde::Serialize;
@@ -271,8 +272,8 @@ impl Model {
         let c = &self.case.conventions;
         BlOptions {
             variant: match self.kind {
-                AeroKind::Bl => BlVariant::Full,
                 AeroKind::BlAttached => BlVariant::Attached,
+                _ => BlVariant::Full,
             },
             vortex_lift: c.vortex_lift,
             tau_v_reset: c.tau_v_reset,
@@ -299,7 +300,7 @@ impl Model {
     }
 
     /// The aeroelastic system at airspeed `speed` (m/s) and preset `preset_deg` (deg).
-    pub fn system(&self, speed: f64, preset_deg: f64) -> Result<System<BeddoesLeishman>> {
+    pub fn system(&self, speed: f64, preset_deg: f64) -> Result<System<AnyAero>> {
         self.check_speed(speed)?;
         if !(preset_deg.is_finite() && preset_deg.abs() < 90.0) {
             return Err(Error::invalid(
@@ -310,15 +311,32 @@ impl Model {
         Ok(self.system_unchecked(speed, preset_deg))
     }
 
-    fn system_unchecked(&self, speed: f64, preset_deg: f64) -> System<BeddoesLeishman> {
-        let aero = BeddoesLeishman::new(
+    /// The Beddoes–Leishman model of this case (with the variant of [`Model::aero_kind`] if that
+    /// is a BL variant, else the full model) prepared for airspeed `speed` (m/s).
+    pub fn beddoes_leishman(&self, speed: f64) -> Result<BeddoesLeishman> {
+        self.check_speed(speed)?;
+        Ok(self.bl_at(speed))
+    }
+
+    fn bl_at(&self, speed: f64) -> BeddoesLeishman {
+        BeddoesLeishman::new(
             &self.case.aero.beddoes_leishman,
             self.bl_options(),
             speed,
             self.case.flow.speed_of_sound_m_s,
             self.section.chord,
             self.section.x_ea,
-        );
+        )
+    }
+
+    fn aero_at(&self, speed: f64) -> AnyAero {
+        match self.kind {
+            AeroKind::Bl | AeroKind::BlAttached => AnyAero::Bl(self.bl_at(speed)),
+        }
+    }
+
+    fn system_unchecked(&self, speed: f64, preset_deg: f64) -> System<AnyAero> {
+        let aero = self.aero_at(speed);
         System {
             section: self.section.clone(),
             aero,

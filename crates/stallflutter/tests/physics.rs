@@ -1028,7 +1028,7 @@ fn a4_vortex_lift_lag_settles_at_cv_increment_at_zero() {
         let mut case = Case::dos_santos_2017();
         case.conventions.vortex_lift = vl;
         let model = Model::new(&case).unwrap();
-        let bl = model.system(15.0, 0.0).unwrap().aero;
+        let bl = model.beddoes_leishman(15.0).unwrap();
         assert_eq!(bl.options().vortex_lift, vl);
         let mut x = [0.0; 12];
         let mode = bl.steady(alpha, &mut x);
@@ -1144,7 +1144,7 @@ fn a6_lift_tangential_sign_changes_cl_by_two_ct_sin_alpha_only() {
         case.conventions.lift_tangential = lt;
         let model = Model::new(&case).unwrap();
         speeds.push(model.flutter(0.0).unwrap().speed_m_s().unwrap());
-        let bl = model.system(15.0, 0.0).unwrap().aero;
+        let bl = model.beddoes_leishman(15.0).unwrap();
         let mut x = [0.0; 12];
         let mode = bl.steady(alpha, &mut x);
         let ld = bl.loads(&x, alpha, 0.0, &mode, Branch::AsWritten);

@@ -151,3 +151,116 @@ pub trait AeroModel {
     /// finite-difference steps).
     fn state_scale(&self, i: usize) -> f64;
 }
+
+/// Any of the library's aerodynamic models, prepared for one airspeed (static dispatch by
+/// `match`; the cost is negligible next to one right-hand-side evaluation).
+#[derive(Debug, Clone)]
+pub enum AnyAero {
+    /// Beddoes–Leishman (`bl` or `bl-attached`).
+    Bl(beddoes_leishman::BeddoesLeishman),
+}
+
+/// Discrete mode of [`AnyAero`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum AnyMode {
+    /// Mode of the Beddoes–Leishman model.
+    Bl(beddoes_leishman::BlMode),
+    /// Models without a discrete state.
+    Stateless,
+}
+
+impl AnyAero {
+    /// The Beddoes–Leishman model, if that is the model.
+    pub fn as_bl(&self) -> Option<&beddoes_leishman::BeddoesLeishman> {
+        match self {
+            AnyAero::Bl(m) => Some(m),
+        }
+    }
+}
+
+/// Dispatch a call on the model and its matching mode.
+macro_rules! dispatch_mode {
+    ($self:ident, $mode:ident, $m:ident, $md:ident => $body:expr, stateless => $other:expr) => {
+        match ($self, $mode) {
+            (AnyAero::Bl($m), AnyMode::Bl($md)) => $body,
+            #[allow(unreachable_patterns)]
+            _ => $other,
+        }
+    };
+}
+
+impl AeroModel for AnyAero {
+    type Mode = AnyMode;
+
+    fn n_states(&self) -> usize {
+        match self {
+            AnyAero::Bl(m) => m.n_states(),
+        }
+    }
+
+    fn speed(&self) -> f64 {
+        match self {
+            AnyAero::Bl(m) => m.speed(),
+        }
+    }
+
+    fn steady(&self, alpha: f64, x: &mut [f64]) -> AnyMode {
+        match self {
+            AnyAero::Bl(m) => AnyMode::Bl(m.steady(alpha, x)),
+        }
+    }
+
+    fn advance(&self, mode: &AnyMode, elapsed: f64) -> AnyMode {
+        dispatch_mode!(self, mode, m, md => AnyMode::Bl(m.advance(md, elapsed)), stateless => *mode)
+    }
+
+    #[inline]
+    fn loads(&self, x: &[f64], alpha: f64, q: f64, mode: &AnyMode, branch: Branch) -> AeroLoads {
+        dispatch_mode!(self, mode, m, md => m.loads(x, alpha, q, md, branch), stateless => AeroLoads::default())
+    }
+
+    #[inline]
+    fn derivatives(
+        &self,
+        x: &[f64],
+        input: &AeroInput,
+        mode: &AnyMode,
+        branch: Branch,
+        dx: &mut [f64],
+    ) {
+        dispatch_mode!(self, mode, m, md => m.derivatives(x, input, md, branch, dx), stateless => ())
+    }
+
+    fn stiff_diagonal(&self, mode: &AnyMode, l: &mut [f64]) {
+        dispatch_mode!(self, mode, m, md => m.stiff_diagonal(md, l), stateless => ())
+    }
+
+    fn update_mode(&self, x: &[f64], input: &AeroInput, mode: &mut AnyMode, dt: f64) -> bool {
+        match (self, mode) {
+            (AnyAero::Bl(m), AnyMode::Bl(md)) => m.update_mode(x, input, md, dt),
+            #[allow(unreachable_patterns)]
+            _ => false,
+        }
+    }
+
+    fn diagnostics(&self, x: &[f64], input: &AeroInput, mode: &AnyMode) -> AeroDiagnostics {
+        dispatch_mode!(self, mode, m, md => m.diagnostics(x, input, md), stateless => AeroDiagnostics {
+            cn_prime: 0.0,
+            f_a: 1.0,
+            f_b: 1.0,
+            tau_v: 0.0,
+            alpha_e: input.alpha,
+            phase: FlowPhase::Attached,
+        })
+    }
+
+    fn nonsmooth_at(&self, x: &[f64], alpha: f64, mode: &AnyMode) -> Vec<String> {
+        dispatch_mode!(self, mode, m, md => m.nonsmooth_at(x, alpha, md), stateless => Vec::new())
+    }
+
+    fn state_scale(&self, i: usize) -> f64 {
+        match self {
+            AnyAero::Bl(m) => m.state_scale(i),
+        }
+    }
+}
