@@ -78,11 +78,10 @@ struct FlutterArgs {
     presets: Vec<f64>,
 }
 
+/// Operating point: airspeed (or reduced velocity) and preset.
 #[derive(Args)]
 #[command(group(clap::ArgGroup::new("airspeed").required(true).args(["speed", "reduced_velocity"])))]
-struct SimulateArgs {
-    #[command(flatten)]
-    common: Common,
+struct Point {
     /// Airspeed U (m/s).
     #[arg(long, allow_negative_numbers = true)]
     speed: Option<f64>,
@@ -92,6 +91,14 @@ struct SimulateArgs {
     /// Preset angle (deg); default: the case's preset.
     #[arg(long, allow_negative_numbers = true)]
     preset: Option<f64>,
+}
+
+#[derive(Args)]
+struct SimulateArgs {
+    #[command(flatten)]
+    common: Common,
+    #[command(flatten)]
+    point: Point,
     /// Duration (s); default: the case's.
     #[arg(long, allow_negative_numbers = true)]
     duration: Option<f64>,
@@ -104,19 +111,11 @@ struct SimulateArgs {
 }
 
 #[derive(Args)]
-#[command(group(clap::ArgGroup::new("airspeed").required(true).args(["speed", "reduced_velocity"])))]
 struct StabilityArgs {
     #[command(flatten)]
     common: Common,
-    /// Airspeed U (m/s).
-    #[arg(long, allow_negative_numbers = true)]
-    speed: Option<f64>,
-    /// Reduced velocity U / (b w_t).
-    #[arg(long, allow_negative_numbers = true)]
-    reduced_velocity: Option<f64>,
-    /// Preset angle (deg); default: the case's preset.
-    #[arg(long, allow_negative_numbers = true)]
-    preset: Option<f64>,
+    #[command(flatten)]
+    point: Point,
 }
 
 #[derive(Args)]
@@ -345,8 +344,8 @@ fn flutter(a: FlutterArgs) -> Result<()> {
 
 fn simulate(a: SimulateArgs) -> Result<()> {
     let model = model(&a.common)?;
-    let speed = airspeed(&model, a.speed, a.reduced_velocity)?;
-    let preset = check_preset(a.preset.unwrap_or(model.case().structure.preset_deg))?;
+    let speed = airspeed(&model, a.point.speed, a.point.reduced_velocity)?;
+    let preset = check_preset(a.point.preset.unwrap_or(model.case().structure.preset_deg))?;
     let mut opt = model.sim_options();
     if let Some(d) = a.duration {
         if !(d.is_finite() && d > 0.0) {
@@ -420,45 +419,20 @@ fn write_outputs(dir: &Path, sim: &Simulation, summary: &serde_json::Value) -> R
     let path = dir.join("timeseries.csv");
     let mut w =
         csv::Writer::from_path(&path).with_context(|| format!("writing {}", path.display()))?;
-    w.write_record([
-        "t_s",
-        "plunge_hb",
-        "plunge_mm",
-        "pitch_deg",
-        "incidence_deg",
-        "alpha_deg",
-        "plunge_rate_mm_s",
-        "pitch_rate_deg_s",
-        "cl",
-        "cm_ea",
-        "cn",
-        "cn_prime",
-        "f_a",
-        "tau_v",
-        "flow_phase",
-    ])?;
     let ts = &sim.series;
+    let cols = ts.columns();
+    let mut header: Vec<&str> = cols.iter().map(|c| c.0).collect();
+    header.push("flow_phase");
+    w.write_record(&header)?;
     for i in 0..ts.len() {
-        let row = [
-            ts.t[i],
-            ts.plunge_hb[i],
-            ts.plunge_mm[i],
-            ts.pitch_deg[i],
-            ts.incidence_deg[i],
-            ts.alpha_deg[i],
-            ts.plunge_rate_mm_s[i],
-            ts.pitch_rate_deg_s[i],
-            ts.cl[i],
-            ts.cm_ea[i],
-            ts.cn[i],
-            ts.cn_prime[i],
-            ts.f_a[i],
-            ts.tau_v[i],
-        ];
-        if row.iter().any(|v| !v.is_finite()) {
-            anyhow::bail!("non-finite value at t = {} s; not written", ts.t[i]);
+        let mut rec = Vec::with_capacity(header.len());
+        for (name, col) in &cols {
+            let v = col[i];
+            if !v.is_finite() {
+                anyhow::bail!("non-finite {name} at t = {} s; not written", ts.t[i]);
+            }
+            rec.push(format!("{v:.10e}"));
         }
-        let mut rec: Vec<String> = row.iter().map(|v| format!("{v:.10e}")).collect();
         rec.push(
             match ts.phase[i] {
                 0 => "attached",
@@ -478,8 +452,8 @@ fn write_outputs(dir: &Path, sim: &Simulation, summary: &serde_json::Value) -> R
 
 fn stability(a: StabilityArgs) -> Result<()> {
     let model = model(&a.common)?;
-    let speed = airspeed(&model, a.speed, a.reduced_velocity)?;
-    let preset = check_preset(a.preset.unwrap_or(model.case().structure.preset_deg))?;
+    let speed = airspeed(&model, a.point.speed, a.point.reduced_velocity)?;
+    let preset = check_preset(a.point.preset.unwrap_or(model.case().structure.preset_deg))?;
     let st = model.stability(speed, preset)?;
     if a.common.json {
         println!("{}", serde_json::to_string_pretty(&st)?);

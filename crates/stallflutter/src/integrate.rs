@@ -116,6 +116,27 @@ pub struct TimeSeries {
 }
 
 impl TimeSeries {
+    /// The float columns with their names (units in the names), in a fixed order: what
+    /// `timeseries.csv` holds besides the flow phase.
+    pub fn columns(&self) -> [(&'static str, &[f64]); 14] {
+        [
+            ("t_s", &self.t),
+            ("plunge_hb", &self.plunge_hb),
+            ("plunge_mm", &self.plunge_mm),
+            ("pitch_deg", &self.pitch_deg),
+            ("incidence_deg", &self.incidence_deg),
+            ("alpha_deg", &self.alpha_deg),
+            ("plunge_rate_mm_s", &self.plunge_rate_mm_s),
+            ("pitch_rate_deg_s", &self.pitch_rate_deg_s),
+            ("cl", &self.cl),
+            ("cm_ea", &self.cm_ea),
+            ("cn", &self.cn),
+            ("cn_prime", &self.cn_prime),
+            ("f_a", &self.f_a),
+            ("tau_v", &self.tau_v),
+        ]
+    }
+
     /// Number of samples.
     pub fn len(&self) -> usize {
         self.t.len()
