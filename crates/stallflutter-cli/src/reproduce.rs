@@ -767,7 +767,7 @@ pub fn reproduce(model: &Model, out: &Path, opt: &ReproduceOptions) -> Result<Va
     let mut f15 = Panel {
         title: "Stall events (fresh branch)".into(),
         xlabel: "airspeed U (m/s)".into(),
-        ylabel: "incidence (deg)".into(),
+        ylabel: "|incidence| at the event (deg)".into(),
         series: vec![],
     };
     let mut ev_csv = Vec::new();

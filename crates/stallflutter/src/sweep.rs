@@ -67,11 +67,12 @@ pub struct SweepPoint {
     pub frequency_hz: Option<f64>,
     /// Response class.
     pub response: ResponseClass,
-    /// Maximum incidence in the settled window (deg).
+    /// Largest `|incidence|` in the settled window (deg).
     pub incidence_max_deg: f64,
-    /// Mean incidence at the vortex-shedding onsets in the settled window (deg), if any.
+    /// Mean `|incidence|` at the vortex-shedding onsets in the settled window (deg), if any
+    /// (magnitudes, so that stalls on both sides of a symmetric LCO do not cancel).
     pub vortex_incidence_deg: Option<f64>,
-    /// Mean incidence at the reattachment starts in the settled window (deg), if any.
+    /// Mean `|incidence|` at the reattachment starts in the settled window (deg), if any.
     pub reattachment_incidence_deg: Option<f64>,
 }
 
@@ -111,8 +112,8 @@ pub fn speed_range(a: f64, b: f64, step: f64) -> Vec<f64> {
     (0..=n).map(|i| a + i as f64 * step).collect()
 }
 
-fn mean(v: &[f64]) -> Option<f64> {
-    (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
+fn mean_abs(v: &[f64]) -> Option<f64> {
+    (!v.is_empty()).then(|| v.iter().map(|x| x.abs()).sum::<f64>() / v.len() as f64)
 }
 
 fn point(
@@ -127,7 +128,7 @@ fn point(
     let k0 = ts.t.partition_point(|&t| t < s.window_s[0]);
     let inc_max = ts.incidence_deg[k0..]
         .iter()
-        .copied()
+        .map(|x| x.abs())
         .fold(f64::NEG_INFINITY, f64::max);
     SweepPoint {
         preset_deg: preset,
@@ -142,8 +143,8 @@ fn point(
         frequency_hz: s.frequency_hz,
         response: s.response,
         incidence_max_deg: inc_max,
-        vortex_incidence_deg: mean(&ev.vortex_incidence_deg),
-        reattachment_incidence_deg: mean(&ev.reattachment_incidence_deg),
+        vortex_incidence_deg: mean_abs(&ev.vortex_incidence_deg),
+        reattachment_incidence_deg: mean_abs(&ev.reattachment_incidence_deg),
     }
 }
 
