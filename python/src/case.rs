@@ -3,9 +3,10 @@
 use crate::convert::{airspeed, model, preset, to_py};
 use crate::errors::{case_err, case_err_prefixed, run_err, schema_err};
 use crate::simulation::PySimulation;
+use crate::sweep;
 use pyo3::exceptions::{PyFileNotFoundError, PyOSError, PyTypeError};
 use pyo3::prelude::*;
-use pyo3::types::{PyMapping, PyTuple};
+use pyo3::types::{PyDict, PyMapping, PyTuple};
 use stallflutter::{Case, Error};
 use std::path::PathBuf;
 
@@ -17,8 +18,8 @@ use std::path::PathBuf;
 /// value, edit `case.to_dict()` and call `Case.from_dict` again. Every constructor validates
 /// the case and raises `CaseError` with the library's message naming the offending key.
 ///
-/// Analyses: `flutter()`, `simulate()` and `stability()`; they release the GIL while the
-/// engine runs, so other Python threads keep running.
+/// Analyses: `flutter()`, `simulate()`, `stability()` and `sweep()` / `sweep_arrays()`; they
+/// release the GIL while the engine runs, so other Python threads keep running.
 #[pyclass(name = "Case", module = "stallflutter", frozen, eq)]
 #[derive(Debug, Clone, PartialEq)]
 pub struct PyCase {
@@ -267,6 +268,87 @@ impl PyCase {
             .detach(|| m.stability(speed, p))
             .map_err(|e| run_err(py, e))?;
         to_py(py, &st)
+    }
+
+    /// Bifurcation diagram: the settled response over airspeed for each preset, along the
+    /// `up`, `down` and `fresh` branches, as `stallflutter sweep --json`.
+    ///
+    /// `up` continues each airspeed from the final structural state of the previous, lower
+    /// one; `down` does the same descending; `fresh` starts every point from the case's small
+    /// disturbance at rest (see the library's `sweep` module). The runs are spread over all
+    /// cores, with the GIL released.
+    ///
+    /// Args:
+    ///     speeds: airspeeds U (m/s): an iterable of numbers (list, tuple, numpy array, ...)
+    ///         or one number; each finite and > 0. Sorted and de-duplicated by the engine.
+    ///     presets: preset angle(s) (deg): a number or an iterable of numbers; `None` = the
+    ///         case's `structure.preset_deg`.
+    ///     aero: `"bl"` or `"bl-attached"`; `None` = the case's `[aero] model`.
+    ///     branches: iterable of `"up"`, `"down"`, `"fresh"`, or one comma-separated string
+    ///         (`"up,down"`, as the CLI's `--branches`); `None` = all three.
+    ///     duration_s: simulated time per point (s), > the case's `dt_s`; `None` = the case's
+    ///         `simulation.duration_s`.
+    ///
+    /// Returns:
+    ///     dict equal to the output of `stallflutter sweep --json` with the same arguments:
+    ///     `aero` (the model used) and `points`, a list of dicts with `preset_deg`,
+    ///     `speed_m_s`, `branch`, `pitch_max_deg`, `pitch_min_deg`, `plunge_max_mm`,
+    ///     `plunge_min_mm`, `frequency_hz` (`None` if there is no dominant frequency) and
+    ///     `response` (`"decaying"`, `"lco"`, `"growing"`, `"diverging"`, `"irregular"`),
+    ///     ordered by preset (as given), branch (up, down, fresh), airspeed (ascending).
+    ///
+    /// Raises:
+    ///     ArgumentError: no airspeeds, an airspeed not finite or <= 0 or above Mach 0.7, a
+    ///         preset outside (-90, 90) deg, an unknown branch or `aero`, a bad `duration_s`.
+    ///     TypeError: `speeds` / `presets` / `branches` of the wrong type.
+    #[pyo3(
+        signature = (speeds, presets = None, aero = None, branches = None, duration_s = None),
+        text_signature = "($self, speeds, presets=None, aero=None, \
+                          branches=('up', 'down', 'fresh'), duration_s=None)"
+    )]
+    fn sweep<'py>(
+        &self,
+        py: Python<'py>,
+        speeds: &Bound<'py, PyAny>,
+        presets: Option<&Bound<'py, PyAny>>,
+        aero: Option<&str>,
+        branches: Option<&Bound<'py, PyAny>>,
+        duration_s: Option<f64>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let (kind, points) =
+            sweep::run(py, &self.inner, speeds, presets, aero, branches, duration_s)?;
+        sweep::record(py, kind, &points)
+    }
+
+    /// `sweep(...)` as columns: a dict of 1-D numpy arrays, one entry per point, in the
+    /// order of `Case.sweep`'s `points` (e.g. for `pandas.DataFrame(case.sweep_arrays(...))`).
+    ///
+    /// Same arguments and errors as `Case.sweep`. The keys are `stallflutter.SWEEP_FIELDS`,
+    /// the columns of the CLI's `bifurcation.csv` (`sweep --out`) plus two: the nine keys of
+    /// a `sweep` point (`preset_deg`, `speed_m_s`, `branch`, `pitch_max_deg`,
+    /// `pitch_min_deg`, `plunge_max_mm`, `plunge_min_mm`, `frequency_hz`, `response`), then
+    /// `pitch_mean_deg`, `plunge_mean_mm`, `incidence_max_deg` (settled window),
+    /// `vortex_incidence_deg` and `reattachment_incidence_deg` (mean incidence at the
+    /// vortex-shedding onsets / reattachment starts in the settled window), `pitch_pp_deg`
+    /// and `plunge_pp_mm` (peak-to-peak, max - min). `branch` and `response` are numpy `str`
+    /// arrays, all others `float64`, with `NaN` where `sweep` has `None` (no dominant
+    /// frequency, no stall event).
+    #[pyo3(
+        signature = (speeds, presets = None, aero = None, branches = None, duration_s = None),
+        text_signature = "($self, speeds, presets=None, aero=None, \
+                          branches=('up', 'down', 'fresh'), duration_s=None)"
+    )]
+    fn sweep_arrays<'py>(
+        &self,
+        py: Python<'py>,
+        speeds: &Bound<'py, PyAny>,
+        presets: Option<&Bound<'py, PyAny>>,
+        aero: Option<&str>,
+        branches: Option<&Bound<'py, PyAny>>,
+        duration_s: Option<f64>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let (_, points) = sweep::run(py, &self.inner, speeds, presets, aero, branches, duration_s)?;
+        sweep::arrays(py, &points)
     }
 
     fn __repr__(&self) -> String {

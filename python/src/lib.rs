@@ -10,20 +10,22 @@
 //! * [`convert`]: argument parsing shared by all entry points (aerodynamic model, airspeed or
 //!   reduced velocity, preset) and the serde -> Python conversion of library records.
 //! * [`case`]: the `Case` class (construction, serialization, `flutter`, `simulate`,
-//!   `stability`).
+//!   `stability`, `sweep`, `sweep_arrays`).
 //! * [`simulation`]: the `Simulation` result class (numpy time series + summary dict).
+//! * [`sweep`]: argument resolution and result conversion of `Case.sweep` /
+//!   `Case.sweep_arrays` (the library's bifurcation sweep, as the CLI's `sweep --json`).
 //!
-//! Planned (issue 5, once the library has them): `Case.sweep(...)` goes into a `sweep` module
-//! called from a thin method of `Case`, and the prescribed-motion driver
-//! `stallflutter.pitching(...)` into a `driver` module registered below as a module-level
-//! function. Both follow the same pattern: resolve arguments with [`convert`], run the library
-//! call inside `py.detach`, map errors with [`errors::run_err`], convert records with
+//! Planned (issue 5, once the library has it): the prescribed-motion driver
+//! `stallflutter.pitching(...)` goes into a `driver` module registered below as a module-level
+//! function, following the pattern of `sweep`: resolve arguments with [`convert`], run the
+//! library call inside `py.detach`, map errors with [`errors::run_err`], convert records with
 //! [`convert::to_py`].
 
 mod case;
 mod convert;
 mod errors;
 mod simulation;
+mod sweep;
 
 use pyo3::prelude::*;
 
@@ -36,6 +38,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
         stallflutter::case::DOS_SANTOS_2017_TOML,
     )?;
     m.add("SERIES_FIELDS", simulation::SERIES_FIELDS.to_vec())?;
+    m.add("SWEEP_FIELDS", sweep::SWEEP_FIELDS.to_vec())?;
     errors::register(m)?;
     m.add_class::<case::PyCase>()?;
     m.add_class::<simulation::PySimulation>()?;

@@ -2,9 +2,10 @@
 
 A 2-DOF pitch-plunge typical section with nonlinear springs and a preset incidence, coupled to
 the 12-state Beddoes-Leishman dynamic-stall model (dos Santos, Pereira & Marques 2017,
-J. Fluids Struct. 74, 19-34): time simulation, static equilibrium, eigenvalue stability and
-flutter speed. The engine is the Rust library `stallflutter`; this package is a thin binding
-over it, and its results are identical to the command-line tool's `--json` output.
+J. Fluids Struct. 74, 19-34): time simulation, static equilibrium, eigenvalue stability,
+flutter speed and bifurcation sweeps over airspeed. The engine is the Rust library
+`stallflutter`; this package is a thin binding over it, and its results are identical to the
+command-line tool's `--json` output.
 
 Example:
 
@@ -16,6 +17,12 @@ Example:
     >>> sim = case.simulate(15.5, duration_s=4.0)
     >>> sim.pitch_deg.shape, sim.pitch_deg.dtype.name
     ((4001,), 'float64')
+    >>> diagram = case.sweep([12.0, 14.0, 16.0], presets=[0.0], duration_s=6.0)
+    >>> [(p["branch"], p["speed_m_s"]) for p in diagram["points"]][:3]
+    [('up', 12.0), ('up', 14.0), ('up', 16.0)]
+    >>> cols = case.sweep_arrays([12.0, 14.0, 16.0], branches="fresh", duration_s=6.0)
+    >>> cols["pitch_pp_deg"].shape
+    (3,)
 
 Errors are `ValueError` subclasses: `CaseError` (bad case), `ArgumentError` (bad argument)
 and `NumericalError` (a numerical procedure failed), all derived from `StallflutterError`.
@@ -25,6 +32,7 @@ A missing case file raises `FileNotFoundError`.
 from ._native import (
     DOS_SANTOS_2017_TOML,
     SERIES_FIELDS,
+    SWEEP_FIELDS,
     ArgumentError,
     Case,
     CaseError,
@@ -34,8 +42,8 @@ from ._native import (
     __version__,
 )
 
-# Planned entry points (see issue 5): `Case.sweep(speeds, presets, aero="bl")` and the
-# prescribed-motion driver `pitching(...)` are added here once the library provides them.
+# Planned entry point (see issue 5): the prescribed-motion driver `pitching(...)` is added
+# here once the library provides it.
 
 __all__ = [
     "Case",
@@ -46,5 +54,6 @@ __all__ = [
     "NumericalError",
     "DOS_SANTOS_2017_TOML",
     "SERIES_FIELDS",
+    "SWEEP_FIELDS",
     "__version__",
 ]

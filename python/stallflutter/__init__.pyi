@@ -2,6 +2,7 @@
 
 from ._native import DOS_SANTOS_2017_TOML as DOS_SANTOS_2017_TOML
 from ._native import SERIES_FIELDS as SERIES_FIELDS
+from ._native import SWEEP_FIELDS as SWEEP_FIELDS
 from ._native import ArgumentError as ArgumentError
 from ._native import Case as Case
 from ._native import CaseError as CaseError
@@ -19,5 +20,6 @@ __all__ = [
     "NumericalError",
     "DOS_SANTOS_2017_TOML",
     "SERIES_FIELDS",
+    "SWEEP_FIELDS",
     "__version__",
 ]

@@ -1,7 +1,8 @@
 """Type stubs of the native extension module `stallflutter._native`."""
 
 import os
-from typing import Any, Final, Literal, final
+from collections.abc import Iterable
+from typing import Any, Final, Literal, SupportsFloat, TypedDict, final
 
 import numpy as np
 import numpy.typing as npt
@@ -12,7 +13,33 @@ DOS_SANTOS_2017_TOML: Final[str]
 SERIES_FIELDS: Final[list[str]]
 """Names of the `Simulation` time series, in the column order of the CLI's CSV."""
 
+SWEEP_FIELDS: Final[list[str]]
+"""Keys of the `Case.sweep_arrays` columns, in order: the columns of the CLI's
+`bifurcation.csv` (the first nine are a `sweep` point's keys), then `pitch_pp_deg` and
+`plunge_pp_mm`."""
+
 _AeroModel = Literal["bl", "bl-attached"]
+_Branch = Literal["up", "down", "fresh"]
+_Response = Literal["decaying", "lco", "growing", "diverging", "irregular"]
+
+class _SweepPoint(TypedDict):
+    """One point of `Case.sweep(...)["points"]` (as in `stallflutter sweep --json`)."""
+
+    preset_deg: float
+    speed_m_s: float
+    branch: _Branch
+    pitch_max_deg: float
+    pitch_min_deg: float
+    plunge_max_mm: float
+    plunge_min_mm: float
+    frequency_hz: float | None
+    response: _Response
+
+class _SweepResult(TypedDict):
+    """Result of `Case.sweep`: the object printed by `stallflutter sweep --json`."""
+
+    aero: _AeroModel
+    points: list[_SweepPoint]
 
 class StallflutterError(ValueError):
     """Base class of every error raised by stallflutter (a `ValueError`).
@@ -38,6 +65,7 @@ class Case:
 
     Build with `Case.default()`, `Case.from_toml(path)`, `Case.from_toml_str(text)` or
     `Case.from_dict(d)`; to change a value, edit `to_dict()` and call `from_dict` again.
+    Analyses: `flutter`, `simulate`, `stability`, `sweep` and `sweep_arrays`.
     """
 
     @staticmethod
@@ -114,6 +142,46 @@ class Case:
 
         Returns a dict with `speed_m_s`, `alpha_deg`, `pitch_deg`, `plunge_hb`,
         `eigenvalues` (list of `[re, im]`), `modes`, `real_eigenvalues` and `nonsmooth`.
+        """
+    def sweep(
+        self,
+        speeds: Iterable[SupportsFloat] | SupportsFloat,
+        presets: Iterable[SupportsFloat] | SupportsFloat | None = None,
+        aero: _AeroModel | None = None,
+        branches: Iterable[_Branch] | str | None = ("up", "down", "fresh"),
+        duration_s: float | None = None,
+    ) -> _SweepResult:
+        """Bifurcation diagram over airspeed, as `stallflutter sweep --json`.
+
+        For each preset (`None` = the case's), runs the `up` and `down` branches (each
+        airspeed continued from the previous one's final state) and the `fresh` branch (each
+        point from the case's disturbance at rest), in parallel with the GIL released.
+        `speeds` (m/s): any iterable of numbers, numpy arrays included (sorted and
+        de-duplicated by the engine). `branches`: names or one comma-separated string
+        (`"up,down"`); `None` = all three. `aero=None` / `duration_s=None` mean the case's
+        `[aero] model` / `simulation.duration_s`.
+
+        Returns `{"aero": ..., "points": [...]}`, equal to the CLI's output; points are
+        ordered by preset (as given), branch (up, down, fresh) and airspeed. Raises
+        `ArgumentError` for empty `speeds`, a speed not finite, <= 0 or above Mach 0.7, a
+        preset outside (-90, 90) deg, an unknown branch or `aero`, or `duration_s <= dt_s`.
+        """
+    def sweep_arrays(
+        self,
+        speeds: Iterable[SupportsFloat] | SupportsFloat,
+        presets: Iterable[SupportsFloat] | SupportsFloat | None = None,
+        aero: _AeroModel | None = None,
+        branches: Iterable[_Branch] | str | None = ("up", "down", "fresh"),
+        duration_s: float | None = None,
+    ) -> dict[str, npt.NDArray[Any]]:
+        """`sweep(...)` as columns: `{name: 1-D numpy array}` in the order of `SWEEP_FIELDS`.
+
+        One entry per point, in the order of `sweep(...)["points"]`. `branch` and `response`
+        are `str` arrays; all other columns are `float64`, with `NaN` where `sweep` has
+        `None`. Besides the nine keys of a point: `pitch_mean_deg`, `plunge_mean_mm`,
+        `incidence_max_deg`, `vortex_incidence_deg`, `reattachment_incidence_deg` (the other
+        columns of the CLI's `bifurcation.csv`), `pitch_pp_deg` and `plunge_pp_mm`. Same
+        arguments and errors as `sweep`.
         """
     def __eq__(self, other: object) -> bool: ...
     def __reduce__(self) -> tuple[Any, tuple[dict[str, Any]]]: ...

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import copy
+import math
 import pickle
 
 import numpy as np
@@ -141,3 +142,106 @@ def test_package_docstring_example():
 
     failures, tried = doctest.testmod(sf, verbose=False, report=True)
     assert tried >= 5 and failures == 0
+
+
+# --- sweep ---------------------------------------------------------------------------------
+
+STRING_COLUMNS = {"branch", "response"}
+
+
+def test_sweep_arrays_dtypes_and_shapes():
+    case = sf.Case.default()
+    speeds = np.array([12.0, 14.0, 16.0])
+    a = case.sweep_arrays(speeds, [0.0, 11.5], duration_s=6.0)
+    n = 3 * 2 * 3
+    assert isinstance(a, dict) and list(a) == list(sf.SWEEP_FIELDS)
+    for name, col in a.items():
+        assert isinstance(col, np.ndarray), name
+        assert col.ndim == 1 and col.shape == (n,), name
+        if name in STRING_COLUMNS:
+            assert col.dtype.kind == "U", name
+        else:
+            assert col.dtype == np.float64, name
+    assert set(a["branch"]) == {"up", "down", "fresh"}
+    assert set(a["response"]) <= {"decaying", "lco", "growing", "diverging", "irregular"}
+    np.testing.assert_array_equal(a["pitch_pp_deg"], a["pitch_max_deg"] - a["pitch_min_deg"])
+    np.testing.assert_array_equal(a["plunge_pp_mm"], a["plunge_max_mm"] - a["plunge_min_mm"])
+    for name in ("preset_deg", "speed_m_s", "pitch_max_deg", "pitch_min_deg", "incidence_max_deg"):
+        assert np.all(np.isfinite(a[name])), name
+
+
+def test_sweep_arrays_match_the_dict_form():
+    case = sf.Case.default()
+    d = case.sweep([13.0, 15.0], [0.0], branches=["up", "fresh"], duration_s=5.0)
+    a = case.sweep_arrays([13.0, 15.0], [0.0], branches=["up", "fresh"], duration_s=5.0)
+    assert len(d["points"]) == len(a["speed_m_s"]) == 4
+    for i, p in enumerate(d["points"]):
+        for key, value in p.items():
+            got = a[key][i].item()
+            if value is None:
+                assert math.isnan(got), key
+            else:
+                assert got == value and type(got) is type(value), key
+
+
+def test_sweep_result_layout_and_order():
+    case = sf.Case.default()
+    d = case.sweep([15, 12, 13.5, 12], [11.5, 0], duration_s=4)
+    assert set(d) == {"aero", "points"} and d["aero"] == "bl"
+    keys = [
+        "preset_deg",
+        "speed_m_s",
+        "branch",
+        "pitch_max_deg",
+        "pitch_min_deg",
+        "plunge_max_mm",
+        "plunge_min_mm",
+        "frequency_hz",
+        "response",
+    ]
+    assert all(sorted(p) == sorted(keys) for p in d["points"])
+    # Preset as given, then branch (up, down, fresh), then airspeed ascending, de-duplicated.
+    order = [(p["preset_deg"], p["branch"], p["speed_m_s"]) for p in d["points"]]
+    expected = [
+        (pr, b, u) for pr in (11.5, 0.0) for b in ("up", "down", "fresh") for u in (12, 13.5, 15)
+    ]
+    assert order == expected
+
+
+def test_sweep_defaults():
+    case = sf.Case.default()
+    d = case.sweep([14.0], duration_s=3.0)
+    assert [p["branch"] for p in d["points"]] == ["up", "down", "fresh"]
+    assert {p["preset_deg"] for p in d["points"]} == {case.to_dict()["structure"]["preset_deg"]}
+    assert d["aero"] == case.to_dict()["aero"]["model"]
+    # Explicit None is the default, a scalar is one airspeed / preset.
+    assert case.sweep([14.0], None, None, None, 3.0) == d
+    assert case.sweep(14.0, 0.0, duration_s=3.0) == case.sweep([14.0], [0.0], duration_s=3.0)
+    assert case.sweep([14.0], branches="up, fresh", duration_s=3.0) == case.sweep(
+        [14.0], branches=("fresh", "up"), duration_s=3.0
+    )
+    assert case.sweep([14.0], aero="bl-attached", duration_s=3.0)["aero"] == "bl-attached"
+
+
+def test_sweep_fresh_points_are_simulations_from_rest():
+    """A `fresh` point is the settled response of `simulate` at the same airspeed."""
+    case = sf.Case.default()
+    a = case.sweep_arrays([12.0, 15.5], 0.0, branches="fresh", duration_s=5.0)
+    for i, u in enumerate(a["speed_m_s"]):
+        s = case.simulate(float(u), preset_deg=0.0, duration_s=5.0).summary
+        assert a["response"][i] == s["response"]
+        for key in ("pitch_max_deg", "pitch_min_deg", "plunge_max_mm", "plunge_min_mm"):
+            assert a[key][i] == s[key], key
+
+
+def test_sweep_deterministic():
+    case = sf.Case.default()
+    args = ([12.0, 13.0, 14.0, 15.0], [0.0, 11.5])
+    assert case.sweep(*args, duration_s=4.0) == case.sweep(*args, duration_s=4.0)
+
+
+def test_sweep_docstrings():
+    assert "SWEEP_FIELDS" in sf.__all__ and len(sf.SWEEP_FIELDS) == len(set(sf.SWEEP_FIELDS))
+    assert sf.Case.sweep.__doc__ and "sweep --json" in sf.Case.sweep.__doc__
+    assert sf.Case.sweep_arrays.__doc__ and "SWEEP_FIELDS" in sf.Case.sweep_arrays.__doc__
+    assert "branches=('up', 'down', 'fresh')" in sf.Case.sweep.__text_signature__

@@ -181,3 +181,107 @@ def test_reduced_velocity_reference():
     )
     by_v = case.simulate(reduced_velocity=5.0, duration_s=1.0).summary
     assert math.isclose(by_v["speed_m_s"], 5.0 * case.b_omega_pitch_m_s, rel_tol=1e-15)
+
+
+# --- sweep ---------------------------------------------------------------------------------
+
+
+def test_sweep_equals_cli(cli_json):
+    cli = cli_json(
+        "sweep", "--speeds", "12:15:1", "--preset", "0", "--preset", "11.5", "--duration", "6"
+    )
+    py = sf.Case.default().sweep([12, 13, 14, 15], [0, 11.5], duration_s=6)
+    assert_identical(py, cli)
+    assert py == cli
+    assert len(py["points"]) == 4 * 2 * 3
+    # Any iterable of floats gives the same result: numpy arrays, tuples, generators, unsorted
+    # and repeated airspeeds (the engine sorts and de-duplicates them).
+    case = sf.Case.default()
+    assert_identical(case.sweep(np.arange(12.0, 15.5), np.array([0.0, 11.5]), duration_s=6.0), cli)
+    assert_identical(case.sweep((15, 12, 14, 13, 12), (0, 11.5), duration_s=6), cli)
+    assert_identical(case.sweep((float(u) for u in range(12, 16)), [0, 11.5], duration_s=6), cli)
+
+
+def test_sweep_arrays_hold_the_cli_points(cli_json):
+    cli = cli_json("sweep", "--speeds", "12:15:1", "--preset", "0", "--duration", "6")
+    a = sf.Case.default().sweep_arrays([12, 13, 14, 15], 0, duration_s=6)
+    points = cli["points"]
+    assert list(a) == list(sf.SWEEP_FIELDS)
+    assert sorted(sf.SWEEP_FIELDS[:9]) == sorted(points[0])
+    for key in sf.SWEEP_FIELDS[:9]:
+        expected = [p[key] for p in points]
+        if key in ("branch", "response"):
+            assert a[key].tolist() == expected, key
+        else:
+            got = [None if math.isnan(v) else v for v in a[key].tolist()]
+            assert got == expected, key
+
+
+@pytest.mark.parametrize(
+    ("args", "kwargs"),
+    [
+        (
+            ["--speeds", "14:16:0.5", "--aero", "bl-attached", "--branches", "up,fresh"],
+            {"speeds": np.arange(14.0, 16.01, 0.5), "aero": "bl-attached", "branches": "up,fresh"},
+        ),
+        (
+            ["--speeds", "13:17:2", "--preset", "-4", "--branches", "down"],
+            {"speeds": [13, 15, 17], "presets": -4.0, "branches": ["down"]},
+        ),
+    ],
+)
+def test_sweep_options_equal_cli(cli_json, args, kwargs):
+    cli = cli_json("sweep", *args, "--duration", "4")
+    assert_identical(sf.Case.default().sweep(**kwargs, duration_s=4.0), cli)
+
+
+def test_sweep_defaults_come_from_the_case_like_the_cli(cli_json, tmp_path):
+    """`None` for presets/aero/duration_s means the case's values, as the CLI's defaults."""
+    d = sf.Case.default().to_dict()
+    d["simulation"]["duration_s"] = 3.0
+    d["structure"]["preset_deg"] = 3.0
+    d["aero"]["model"] = "bl-attached"
+    case = sf.Case.from_dict(d)
+    path = tmp_path / "edited.toml"
+    path.write_text(case.to_toml())
+    cli = cli_json("sweep", str(path), "--speeds", "13:15:1")
+    py = case.sweep([13, 14, 15])
+    assert_identical(py, cli)
+    assert py["aero"] == "bl-attached" and {p["preset_deg"] for p in py["points"]} == {3.0}
+
+
+def test_sweep_arrays_equal_cli_csv(cli_bin, tmp_path):
+    """The columns hold the values the CLI writes to bifurcation.csv (9 significant digits)."""
+    out = tmp_path / "sweep"
+    subprocess.run(
+        [
+            str(cli_bin),
+            "sweep",
+            "--speeds",
+            "13:16:1",
+            "--preset",
+            "0",
+            "--preset",
+            "11.5",
+            "--duration",
+            "5",
+            "--out",
+            str(out),
+        ],
+        check=True,
+        capture_output=True,
+    )
+    with open(out / "bifurcation.csv", newline="") as f:
+        reader = csv.DictReader(f)
+        columns = reader.fieldnames
+        rows = list(reader)
+    a = sf.Case.default().sweep_arrays(range(13, 17), [0, 11.5], duration_s=5)
+    assert columns == sf.SWEEP_FIELDS[: len(columns)]
+    assert list(a)[len(columns) :] == ["pitch_pp_deg", "plunge_pp_mm"]
+    assert len(rows) == len(a["speed_m_s"]) == 4 * 2 * 3
+    for name in columns:
+        if name in ("branch", "response"):
+            assert a[name].tolist() == [r[name] for r in rows], name
+        else:
+            expected = np.array([float(r[name]) if r[name] else math.nan for r in rows])
+            np.testing.assert_allclose(a[name], expected, rtol=1e-8, atol=0, err_msg=name)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 import subprocess
 
+import numpy as np
 import pytest
 
 import stallflutter as sf
@@ -205,3 +206,101 @@ def test_inconsistent_case_in_dict():
 def test_from_dict_needs_a_mapping():
     with pytest.raises(TypeError):
         sf.Case.from_dict([1, 2, 3])  # type: ignore[arg-type]
+
+
+# --- sweep ---------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("speeds", [[], (), np.array([]), range(0)])
+def test_sweep_needs_airspeeds(case, speeds):
+    with pytest.raises(sf.ArgumentError) as e:
+        case.sweep(speeds)
+    assert str(e.value) == "invalid `speeds`: give at least one airspeed"
+    assert e.value.field == "speeds"
+    with pytest.raises(sf.ArgumentError, match="at least one airspeed"):
+        case.sweep_arrays(speeds)
+
+
+@pytest.mark.parametrize(
+    ("speeds", "shown"),
+    [
+        ([12.0, math.nan], "speeds[1] = NaN"),
+        ([math.inf], "speeds[0] = inf"),
+        ([12.0, 13.0, 0.0], "speeds[2] = 0"),
+        (np.array([-1.0, 12.0]), "speeds[0] = -1"),
+    ],
+)
+def test_sweep_bad_airspeed(case, speeds, shown):
+    with pytest.raises(sf.ArgumentError) as e:
+        case.sweep(speeds, duration_s=1.0)
+    assert isinstance(e.value, ValueError)
+    assert str(e.value) == f"invalid `speeds`: airspeeds must be finite and > 0 m/s, got {shown}"
+    assert e.value.field == "speeds"
+
+
+def test_sweep_speed_above_mach_limit(case):
+    with pytest.raises(sf.ArgumentError, match="Mach 0.7") as e:
+        case.sweep([15.0, 300.0], duration_s=1.0)
+    assert e.value.field == "speed"
+
+
+@pytest.mark.parametrize(
+    ("branches", "message"),
+    [
+        (["up", "sideways"], "unknown branch `sideways` (expected up, down or fresh)"),
+        ("up,Down", "unknown branch `Down` (expected up, down or fresh)"),
+        ("", "unknown branch `` (expected up, down or fresh)"),
+        ([], "give at least one branch (up, down or fresh)"),
+    ],
+)
+def test_sweep_bad_branch(case, branches, message):
+    with pytest.raises(sf.ArgumentError) as e:
+        case.sweep([14.0], branches=branches, duration_s=1.0)
+    assert str(e.value) == f"invalid `branches`: {message}"
+    assert e.value.field == "branches"
+
+
+def test_sweep_unknown_aero(case):
+    for call in (case.sweep, case.sweep_arrays):
+        with pytest.raises(sf.ArgumentError, match="unknown model `xfoil`"):
+            call([14.0], aero="xfoil")
+
+
+@pytest.mark.parametrize("preset", [95.0, -90.0, math.nan])
+def test_sweep_bad_preset(case, preset):
+    with pytest.raises(sf.ArgumentError, match="preset must be within") as e:
+        case.sweep([14.0], [0.0, preset], duration_s=1.0)
+    assert e.value.field == "preset"
+
+
+def test_sweep_needs_presets(case):
+    with pytest.raises(sf.ArgumentError, match="at least one preset") as e:
+        case.sweep([14.0], [], duration_s=1.0)
+    assert e.value.field == "presets"
+
+
+@pytest.mark.parametrize("duration", [0.0, -1.0, math.nan, math.inf, 0.001, 0.0005])
+def test_sweep_bad_duration(case, duration):
+    # The case's dt_s is 1 ms; a point must span more than one step.
+    with pytest.raises(sf.ArgumentError, match=r"duration_s must be > dt \(0.001 s\)") as e:
+        case.sweep([14.0], duration_s=duration)
+    assert e.value.field == "duration"
+
+
+@pytest.mark.parametrize(
+    "kwargs",
+    [
+        {"speeds": "12,13"},
+        {"speeds": b"12"},
+        {"speeds": None},
+        {"speeds": [12.0, "13"]},
+        {"speeds": [[12.0, 13.0]]},
+        {"speeds": object()},
+        {"speeds": [14.0], "presets": "0"},
+        {"speeds": [14.0], "branches": ["up", 1]},
+        {"speeds": [14.0], "branches": 3},
+    ],
+)
+def test_sweep_argument_types(case, kwargs):
+    with pytest.raises(TypeError):
+        case.sweep(**kwargs)

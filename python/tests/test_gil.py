@@ -73,3 +73,38 @@ def test_threads_run_simulations_concurrently():
         t.join()
     for u in (14.0, 16.0):
         assert results[u] == case.simulate(u, duration_s=5.0).summary
+
+
+def test_counter_advances_during_sweep():
+    """The sweep (rayon threads inside) runs with the GIL released, too."""
+    case = _long_case()
+    counter = 0
+    stop = threading.Event()
+
+    def count() -> None:
+        nonlocal counter
+        while not stop.is_set():
+            counter += 1
+
+    counting = threading.Thread(target=count, daemon=True)
+    counting.start()
+    try:
+        time.sleep(0.05)
+        c0, t0 = counter, time.perf_counter()
+        time.sleep(0.2)
+        rate = (counter - c0) / (time.perf_counter() - t0)
+        # One continued branch at LCO airspeeds: a single engine thread, so the counting
+        # thread keeps a core of its own on a two-core machine.
+        duration = 50.0
+        while True:
+            before, t_start = counter, time.perf_counter()
+            case.sweep([15.5, 16.0], 0.0, branches="up", duration_s=duration)
+            after, elapsed = counter, time.perf_counter() - t_start
+            if elapsed >= 0.3 or duration >= 1e5:
+                break
+            duration *= 2
+    finally:
+        stop.set()
+        counting.join()
+    assert elapsed >= 0.3
+    assert after - before > 0.25 * rate * elapsed, (after - before, rate, elapsed)
