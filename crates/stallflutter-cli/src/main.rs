@@ -10,6 +10,7 @@ use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+mod measured_cmd;
 mod plots;
 mod reproduce;
 
@@ -39,6 +40,16 @@ enum Command {
     Sweep(SweepArgs),
     /// Regenerate every analysis of dos Santos et al. (2017): figures, CSV, summary.json, report.html.
     Reproduce(ReproduceArgs),
+    /// Measured wind-tunnel signals: bifurcation diagram, spectra, Hopf onset estimate.
+    Measured {
+        #[command(subcommand)]
+        command: measured_cmd::MeasuredCommand,
+    },
+    /// Identify the section from wind-off tests: spring laws, modal frequencies and damping.
+    Identify {
+        #[command(subcommand)]
+        command: measured_cmd::IdentifyCommand,
+    },
     /// Case files.
     Case {
         #[command(subcommand)]
@@ -199,7 +210,7 @@ impl std::fmt::Display for UserError {
 
 impl std::error::Error for UserError {}
 
-fn user(msg: impl Into<String>) -> anyhow::Error {
+pub(crate) fn user(msg: impl Into<String>) -> anyhow::Error {
     UserError(msg.into()).into()
 }
 
@@ -235,6 +246,8 @@ fn run(cli: Cli) -> Result<()> {
         Command::Stability(a) => stability(a),
         Command::Sweep(a) => sweep_cmd(a),
         Command::Reproduce(a) => reproduce_cmd(a),
+        Command::Measured { command } => measured_cmd::measured(command),
+        Command::Identify { command } => measured_cmd::identify(command),
         Command::Case { command } => match command {
             CaseCommand::Show => {
                 print!("{}", stallflutter::case::DOS_SANTOS_2017_TOML);
@@ -249,7 +262,7 @@ fn run(cli: Cli) -> Result<()> {
     }
 }
 
-fn load_case(path: Option<&Path>) -> Result<Case> {
+pub(crate) fn load_case(path: Option<&Path>) -> Result<Case> {
     match path {
         None => Ok(Case::dos_santos_2017()),
         Some(p) => {

@@ -25,6 +25,7 @@ pub mod aero;
 pub mod case;
 pub mod error;
 pub mod integrate;
+pub mod measured;
 pub mod response;
 pub mod stability;
 pub mod structure;

@@ -1,0 +1,772 @@
+//! `stallflutter measured ...` and `stallflutter identify ...`: measured wind-tunnel signals.
+
+use crate::plots::{save, save_map, Line, Mark, Panel, Series};
+use crate::reproduce::write_csv;
+use crate::{load_case, user};
+use anyhow::{Context, Result};
+use clap::{Args, Subcommand, ValueEnum};
+use serde_json::json;
+use stallflutter::case::DampingScaling;
+use stallflutter::measured::{
+    bifurcation, fit_spring, identify_modes, onset, parse_records, rayleigh_damping, spectra,
+    AngleUnit, ColumnMap, LengthUnit, Record, TimeUnit,
+};
+use stallflutter::sweep::{sweep, BranchKind, SweepOptions};
+use stallflutter::Model;
+use std::path::{Path, PathBuf};
+
+#[derive(Subcommand)]
+pub enum MeasuredCommand {
+    /// Settled max/min/mean, frequency and harmonics per airspeed -> bifurcation.csv (+ plot).
+    Bifurcation(MeasuredArgs),
+    /// Welch power spectra per airspeed (map like the paper's Fig. 6).
+    Spectra(MeasuredArgs),
+    /// Hopf onset from the LCO amplitudes and from the damping of the subcritical decays.
+    Onset(MeasuredArgs),
+}
+
+#[derive(Subcommand)]
+pub enum IdentifyCommand {
+    /// Least-squares polynomial fit of a static restoring law (moment-angle or force-displacement).
+    Spring(SpringArgs),
+    /// Modal frequencies and damping from a wind-off free decay (ERA), and the damping matrix.
+    Decay(DecayArgs),
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+pub enum AngleArg {
+    Deg,
+    Rad,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+pub enum LengthArg {
+    Mm,
+    M,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+pub enum TimeArg {
+    S,
+    Ms,
+}
+
+/// Column mapping (defaults: the `timeseries.csv` of `stallflutter simulate --out`).
+#[derive(Args, Clone)]
+pub struct Columns {
+    /// Time column.
+    #[arg(long, default_value = "t_s")]
+    time: String,
+    /// Unit of the time column.
+    #[arg(long, value_enum, default_value = "s")]
+    time_unit: TimeArg,
+    /// Pitch column.
+    #[arg(long, default_value = "pitch_deg")]
+    pitch: String,
+    /// Unit of the pitch column.
+    #[arg(long, value_enum, default_value = "deg")]
+    pitch_unit: AngleArg,
+    /// Plunge column (positive down).
+    #[arg(long, default_value = "plunge_mm")]
+    plunge: String,
+    /// Unit of the plunge column.
+    #[arg(long, value_enum, default_value = "mm")]
+    plunge_unit: LengthArg,
+    /// Airspeed column (m/s), for long-format files with several airspeeds.
+    #[arg(long)]
+    speed_column: Option<String>,
+    /// Airspeed (m/s) of a single file without a speed column or summary.json.
+    #[arg(long, allow_negative_numbers = true)]
+    speed: Option<f64>,
+}
+
+impl Columns {
+    fn map(&self) -> ColumnMap {
+        ColumnMap {
+            time: self.time.clone(),
+            time_unit: match self.time_unit {
+                TimeArg::S => TimeUnit::S,
+                TimeArg::Ms => TimeUnit::Ms,
+            },
+            pitch: self.pitch.clone(),
+            pitch_unit: match self.pitch_unit {
+                AngleArg::Deg => AngleUnit::Deg,
+                AngleArg::Rad => AngleUnit::Rad,
+            },
+            plunge: self.plunge.clone(),
+            plunge_unit: match self.plunge_unit {
+                LengthArg::Mm => LengthUnit::Mm,
+                LengthArg::M => LengthUnit::M,
+            },
+            speed: self.speed_column.clone(),
+        }
+    }
+}
+
+#[derive(Args)]
+pub struct MeasuredArgs {
+    /// CSV files: one per airspeed, or long-format files with --speed-column.
+    #[arg(required = true)]
+    files: Vec<PathBuf>,
+    #[command(flatten)]
+    columns: Columns,
+    /// Fraction of each record, at its end, taken as settled.
+    #[arg(long, default_value_t = 0.5)]
+    settle: f64,
+    /// Overlay a model sweep of this case (or "default" for the built-in case) on the plot.
+    #[arg(long)]
+    case: Option<String>,
+    /// Preset of the measurements (deg), for the CSV column and the model overlay.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    preset: f64,
+    /// Output folder for CSV and figures.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Print one JSON object on stdout.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Args)]
+pub struct SpringArgs {
+    /// CSV file with the static test data.
+    file: PathBuf,
+    /// Displacement column (rad or m: the unit of the fitted coefficients).
+    #[arg(long)]
+    x: String,
+    /// Restoring moment or force column.
+    #[arg(long)]
+    f: String,
+    /// Powers to fit, comma-separated (e.g. 1,3 for a hardening spring).
+    #[arg(long, value_delimiter = ',', default_value = "1,3")]
+    powers: Vec<u32>,
+    /// Output folder for the fit plot and residuals.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Print one JSON object on stdout.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Args)]
+pub struct DecayArgs {
+    /// CSV file with the free decay (pitch and plunge).
+    file: PathBuf,
+    #[command(flatten)]
+    columns: Columns,
+    /// Number of modes to identify.
+    #[arg(long, default_value_t = 2)]
+    modes: usize,
+    /// Highest frequency of interest (Hz).
+    #[arg(long, default_value_t = 10.0)]
+    fmax: f64,
+    /// Skip this much of the record's start (s), e.g. the release transient.
+    #[arg(long, default_value_t = 0.05)]
+    skip: f64,
+    /// Case whose mass and stiffness give the Rayleigh damping matrix ("default" = built-in).
+    #[arg(long)]
+    case: Option<String>,
+    /// Print one JSON object on stdout.
+    #[arg(long)]
+    json: bool,
+}
+
+fn case_model(c: &Option<String>) -> Result<Option<Model>> {
+    Ok(match c.as_deref() {
+        None => None,
+        Some("default") => Some(Model::new(&load_case(None)?)?),
+        Some(p) => Some(Model::new(&load_case(Some(Path::new(p)))?)?),
+    })
+}
+
+/// Airspeed of a file from the summary.json beside it (as `simulate --out` writes).
+fn summary_speed(path: &Path) -> Option<f64> {
+    let s = std::fs::read_to_string(path.parent()?.join("summary.json")).ok()?;
+    let v: serde_json::Value = serde_json::from_str(&s).ok()?;
+    v["speed_m_s"].as_f64()
+}
+
+fn load_records(files: &[PathBuf], c: &Columns) -> Result<Vec<Record>> {
+    let map = c.map();
+    if c.speed.is_some() && files.len() > 1 {
+        return Err(user(
+            "--speed applies to a single file; use --speed-column or summary.json files",
+        ));
+    }
+    let mut out = Vec::new();
+    for f in files {
+        let text = std::fs::read_to_string(f)
+            .map_err(|e| user(format!("cannot read {}: {e}", f.display())))?;
+        let speed = if map.speed.is_some() {
+            None
+        } else {
+            c.speed.or_else(|| summary_speed(f))
+        };
+        let recs = parse_records(&text, &map, speed, &f.display().to_string())
+            .map_err(|e| user(e.to_string()))?;
+        out.extend(recs);
+    }
+    out.sort_by(|a, b| a.speed_m_s.total_cmp(&b.speed_m_s));
+    Ok(out)
+}
+
+pub fn measured(cmd: MeasuredCommand) -> Result<()> {
+    match cmd {
+        MeasuredCommand::Bifurcation(a) => bifurcation_cmd(a),
+        MeasuredCommand::Spectra(a) => spectra_cmd(a),
+        MeasuredCommand::Onset(a) => onset_cmd(a),
+    }
+}
+
+fn check_settle(s: f64) -> Result<()> {
+    if s.is_finite() && s > 0.0 && s <= 1.0 {
+        Ok(())
+    } else {
+        Err(user(format!("--settle must be in (0, 1], got {s}")))
+    }
+}
+
+fn bifurcation_cmd(a: MeasuredArgs) -> Result<()> {
+    check_settle(a.settle)?;
+    let recs = load_records(&a.files, &a.columns)?;
+    let pts = bifurcation(&recs, a.settle);
+    if let Some(dir) = &a.out {
+        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+        let rows: Vec<Vec<String>> = pts
+            .iter()
+            .map(|p| {
+                let s = &p.summary;
+                vec![
+                    format!("{}", a.preset),
+                    format!("{}", p.speed_m_s),
+                    "measured".into(),
+                    format!("{:.8e}", s.pitch_max_deg),
+                    format!("{:.8e}", s.pitch_min_deg),
+                    format!("{:.8e}", s.plunge_max_mm),
+                    format!("{:.8e}", s.plunge_min_mm),
+                    s.frequency_hz
+                        .map(|f| format!("{f:.8e}"))
+                        .unwrap_or_default(),
+                    s.response.as_str().into(),
+                    format!("{:.8e}", s.pitch_mean_deg),
+                    format!("{:.8e}", s.plunge_mean_mm),
+                    p.harmonics
+                        .iter()
+                        .map(|h| format!("{h:.4e}"))
+                        .collect::<Vec<_>>()
+                        .join(" "),
+                ]
+            })
+            .collect();
+        write_csv(
+            &dir.join("bifurcation.csv"),
+            &[
+                "preset_deg",
+                "speed_m_s",
+                "branch",
+                "pitch_max_deg",
+                "pitch_min_deg",
+                "plunge_max_mm",
+                "plunge_min_mm",
+                "frequency_hz",
+                "response",
+                "pitch_mean_deg",
+                "plunge_mean_mm",
+                "harmonic_psd_ratios_2_3_4",
+            ],
+            &rows,
+        )?;
+        let mut pitch = Panel {
+            title: "Pitch".into(),
+            xlabel: "airspeed U (m/s)".into(),
+            ylabel: "pitch max / min (deg)".into(),
+            series: vec![],
+        };
+        let mut plunge = Panel {
+            title: "Plunge".into(),
+            xlabel: "airspeed U (m/s)".into(),
+            ylabel: "plunge max / min (mm)".into(),
+            series: vec![],
+        };
+        let mx = |f: &dyn Fn(&stallflutter::response::Summary) -> f64| -> Vec<(f64, f64)> {
+            pts.iter().map(|p| (p.speed_m_s, f(&p.summary))).collect()
+        };
+        pitch.series.push(Series::new(
+            "measured",
+            mx(&|s| s.pitch_max_deg),
+            Line::None,
+            Mark::Circle,
+            0,
+        ));
+        pitch.series.push(Series::new(
+            "",
+            mx(&|s| s.pitch_min_deg),
+            Line::None,
+            Mark::Circle,
+            0,
+        ));
+        plunge.series.push(Series::new(
+            "measured",
+            mx(&|s| s.plunge_max_mm),
+            Line::None,
+            Mark::Circle,
+            0,
+        ));
+        plunge.series.push(Series::new(
+            "",
+            mx(&|s| s.plunge_min_mm),
+            Line::None,
+            Mark::Circle,
+            0,
+        ));
+        if let Some(model) = case_model(&a.case)? {
+            let opt = SweepOptions {
+                speeds: pts.iter().map(|p| p.speed_m_s).collect(),
+                presets: vec![a.preset],
+                branches: vec![BranchKind::Fresh],
+                sim: model.sim_options(),
+            };
+            let rows = sweep(&model, &opt, &|| {})?;
+            let m = |f: &dyn Fn(&stallflutter::sweep::SweepPoint) -> f64| -> Vec<(f64, f64)> {
+                rows.iter().map(|p| (p.speed_m_s, f(p))).collect()
+            };
+            pitch.series.push(Series::new(
+                "model",
+                m(&|p| p.pitch_max_deg),
+                Line::Dashed,
+                Mark::Triangle,
+                2,
+            ));
+            pitch.series.push(Series::new(
+                "",
+                m(&|p| p.pitch_min_deg),
+                Line::Dashed,
+                Mark::Triangle,
+                2,
+            ));
+            plunge.series.push(Series::new(
+                "model",
+                m(&|p| p.plunge_max_mm),
+                Line::Dashed,
+                Mark::Triangle,
+                2,
+            ));
+            plunge.series.push(Series::new(
+                "",
+                m(&|p| p.plunge_min_mm),
+                Line::Dashed,
+                Mark::Triangle,
+                2,
+            ));
+        }
+        save(&dir.join("bifurcation"), &[pitch, plunge], 2)?;
+    }
+    if a.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&json!({ "points": pts }))?
+        );
+        return Ok(());
+    }
+    println!(
+        "{:>8} {:>10} {:>10} {:>11} {:>11} {:>8}  response",
+        "U (m/s)", "pitch max", "pitch min", "plunge max", "plunge min", "f (Hz)"
+    );
+    for p in &pts {
+        let s = &p.summary;
+        println!(
+            "{:>8.3} {:>10.3} {:>10.3} {:>11.3} {:>11.3} {:>8}  {}",
+            p.speed_m_s,
+            s.pitch_max_deg,
+            s.pitch_min_deg,
+            s.plunge_max_mm,
+            s.plunge_min_mm,
+            s.frequency_hz
+                .map(|f| format!("{f:.3}"))
+                .unwrap_or("-".into()),
+            s.response.as_str()
+        );
+    }
+    Ok(())
+}
+
+fn spectra_cmd(a: MeasuredArgs) -> Result<()> {
+    check_settle(a.settle)?;
+    let recs = load_records(&a.files, &a.columns)?;
+    let dir = a
+        .out
+        .clone()
+        .ok_or_else(|| user("give --out DIR for the spectra"))?;
+    std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+    let mut zp = Vec::new();
+    let mut zh = Vec::new();
+    let mut rows = Vec::new();
+    let mut fgrid: Vec<f64> = Vec::new();
+    let fmax = 20.0;
+    for r in &recs {
+        let (f, pp, ph) = spectra(r, a.settle, 8.0);
+        let k = f.partition_point(|&x| x <= fmax);
+        if fgrid.is_empty() || fgrid.len() != k {
+            fgrid = f[..k].to_vec();
+        }
+        let lg = |v: f64| if v > 0.0 { v.log10().max(-12.0) } else { -12.0 };
+        zp.push(pp[..k].iter().map(|&v| lg(v)).collect::<Vec<_>>());
+        zh.push(ph[..k].iter().map(|&v| lg(v)).collect::<Vec<_>>());
+        for i in 0..k {
+            rows.push(vec![
+                format!("{}", r.speed_m_s),
+                format!("{:.8e}", f[i]),
+                format!("{:.8e}", pp[i]),
+                format!("{:.8e}", ph[i]),
+            ]);
+        }
+    }
+    write_csv(
+        &dir.join("spectra.csv"),
+        &[
+            "speed_m_s",
+            "frequency_hz",
+            "psd_pitch_deg2_per_hz",
+            "psd_plunge_mm2_per_hz",
+        ],
+        &rows,
+    )?;
+    let n = zp.iter().map(|z| z.len()).min().unwrap_or(0);
+    let ys: Vec<f64> = recs.iter().map(|r| r.speed_m_s).collect();
+    if n > 1 && ys.len() > 1 {
+        let zp: Vec<Vec<f64>> = zp.into_iter().map(|z| z[..n].to_vec()).collect();
+        let zh: Vec<Vec<f64>> = zh.into_iter().map(|z| z[..n].to_vec()).collect();
+        save_map(
+            &dir.join("pitch_spectra"),
+            "Measured pitch PSD",
+            "frequency (Hz)",
+            "airspeed U (m/s)",
+            "log10 PSD (deg^2/Hz)",
+            &fgrid[..n],
+            &ys,
+            &zp,
+        )?;
+        save_map(
+            &dir.join("plunge_spectra"),
+            "Measured plunge PSD",
+            "frequency (Hz)",
+            "airspeed U (m/s)",
+            "log10 PSD (mm^2/Hz)",
+            &fgrid[..n],
+            &ys,
+            &zh,
+        )?;
+    }
+    if a.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&json!({"records": recs.len(), "out": dir}))?
+        );
+    } else {
+        println!(
+            "wrote {}/spectra.csv, pitch_spectra.svg/.png, plunge_spectra.svg/.png ({} airspeeds)",
+            dir.display(),
+            recs.len()
+        );
+    }
+    Ok(())
+}
+
+fn onset_cmd(a: MeasuredArgs) -> Result<()> {
+    check_settle(a.settle)?;
+    let recs = load_records(&a.files, &a.columns)?;
+    let est = onset(&recs, a.settle, 3, 0.5);
+    if let Some(dir) = &a.out {
+        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+        let amp: Vec<(f64, f64)> = est
+            .amplitude_points
+            .iter()
+            .map(|p| (p.0, p.1 * p.1))
+            .collect();
+        save(
+            &dir.join("onset"),
+            &[
+                Panel {
+                    title: "LCO amplitude".into(),
+                    xlabel: "airspeed U (m/s)".into(),
+                    ylabel: "(pitch pp)^2 (deg^2)".into(),
+                    series: vec![Series::new("measured", amp, Line::None, Mark::Circle, 0)],
+                },
+                Panel {
+                    title: "Subcritical damping".into(),
+                    xlabel: "airspeed U (m/s)".into(),
+                    ylabel: "damping ratio".into(),
+                    series: vec![Series::new(
+                        "measured",
+                        est.damping_points.clone(),
+                        Line::None,
+                        Mark::Triangle,
+                        1,
+                    )],
+                },
+            ],
+            2,
+        )?;
+    }
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&est)?);
+        return Ok(());
+    }
+    let f = |v: Option<f64>| v.map(|x| format!("{x:.3}")).unwrap_or("-".into());
+    println!("Hopf onset from {} records", recs.len());
+    println!(
+        "  from LCO amplitudes (pp^2 -> 0): {} ± {} m/s  ({} points)",
+        f(est.onset_from_amplitude_m_s),
+        f(est.amplitude_uncertainty_m_s),
+        est.amplitude_points.len()
+    );
+    println!(
+        "  from decay damping (zeta -> 0):  {} ± {} m/s  ({} points)",
+        f(est.onset_from_damping_m_s),
+        f(est.damping_uncertainty_m_s),
+        est.damping_points.len()
+    );
+    println!(
+        "  combined:                        {} ± {} m/s",
+        f(est.onset_speed_m_s),
+        f(est.onset_uncertainty_m_s)
+    );
+    Ok(())
+}
+
+pub fn identify(cmd: IdentifyCommand) -> Result<()> {
+    match cmd {
+        IdentifyCommand::Spring(a) => spring_cmd(a),
+        IdentifyCommand::Decay(a) => decay_cmd(a),
+    }
+}
+
+fn read_columns(path: &Path, names: &[&str]) -> Result<Vec<Vec<f64>>> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| user(format!("cannot read {}: {e}", path.display())))?;
+    let mut rdr = csv::ReaderBuilder::new()
+        .comment(Some(b'#'))
+        .trim(csv::Trim::All)
+        .flexible(true)
+        .from_reader(text.as_bytes());
+    let header = rdr
+        .headers()
+        .map_err(|e| user(format!("{}: {e}", path.display())))?
+        .clone();
+    let idx: Vec<usize> = names
+        .iter()
+        .map(|n| {
+            header.iter().position(|h| h == *n).ok_or_else(|| {
+                user(format!(
+                    "{}: no column `{n}` (columns: {})",
+                    path.display(),
+                    header.iter().collect::<Vec<_>>().join(", ")
+                ))
+            })
+        })
+        .collect::<Result<_>>()?;
+    let mut cols = vec![Vec::new(); names.len()];
+    for rec in rdr.records() {
+        let rec = rec.map_err(|e| user(format!("{}: {e}", path.display())))?;
+        let vals: Vec<Option<f64>> = idx
+            .iter()
+            .map(|&i| {
+                rec.get(i)
+                    .and_then(|v| v.parse::<f64>().ok())
+                    .filter(|v| v.is_finite())
+            })
+            .collect();
+        if vals.iter().all(|v| v.is_some()) {
+            for (c, v) in cols.iter_mut().zip(vals) {
+                c.push(v.unwrap_or(0.0));
+            }
+        }
+    }
+    Ok(cols)
+}
+
+fn spring_cmd(a: SpringArgs) -> Result<()> {
+    let cols = read_columns(&a.file, &[&a.x, &a.f])?;
+    let fit = fit_spring(&cols[0], &cols[1], &a.powers).map_err(|e| user(e.to_string()))?;
+    let k1 = a
+        .powers
+        .iter()
+        .position(|&p| p == 1)
+        .map(|i| fit.coefficients[i]);
+    let fragment = k1.filter(|k| *k > 0.0).map(|k1| {
+        let maxp = *a.powers.iter().max().unwrap_or(&1) as usize;
+        let mut c = vec![0.0; maxp];
+        for (p, v) in a.powers.iter().zip(&fit.coefficients) {
+            if *p >= 1 {
+                c[*p as usize - 1] = v / k1;
+            }
+        }
+        format!(
+            "[structure.pitch_spring]   # or plunge_spring; linear stiffness {k1:.6} (unit of F per unit of x)\nlaw = \"polynomial\"\ncoefficients = [{}]",
+            c.iter().map(|v| format!("{v:.8}")).collect::<Vec<_>>().join(", ")
+        )
+    });
+    if let Some(dir) = &a.out {
+        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+        let xmin = cols[0].iter().copied().fold(f64::INFINITY, f64::min);
+        let xmax = cols[0].iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let curve: Vec<(f64, f64)> = (0..=200)
+            .map(|i| {
+                let x = xmin + (xmax - xmin) * i as f64 / 200.0;
+                (
+                    x,
+                    a.powers
+                        .iter()
+                        .zip(&fit.coefficients)
+                        .map(|(p, c)| c * x.powi(*p as i32))
+                        .sum(),
+                )
+            })
+            .collect();
+        let data: Vec<(f64, f64)> = cols[0]
+            .iter()
+            .copied()
+            .zip(cols[1].iter().copied())
+            .collect();
+        let res: Vec<(f64, f64)> = cols[0]
+            .iter()
+            .copied()
+            .zip(fit.residuals.iter().copied())
+            .collect();
+        save(
+            &dir.join("spring_fit"),
+            &[
+                Panel {
+                    title: "Restoring law".into(),
+                    xlabel: a.x.clone(),
+                    ylabel: a.f.clone(),
+                    series: vec![
+                        Series::new("measured", data, Line::None, Mark::Circle, 0),
+                        Series::new("fit", curve, Line::Solid, Mark::None, 2),
+                    ],
+                },
+                Panel {
+                    title: "Residuals".into(),
+                    xlabel: a.x.clone(),
+                    ylabel: "residual".into(),
+                    series: vec![Series::new("", res, Line::None, Mark::Cross, 1)],
+                },
+            ],
+            2,
+        )?;
+    }
+    if a.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&json!({"fit": fit, "case_fragment": fragment}))?
+        );
+        return Ok(());
+    }
+    println!(
+        "F(x) = {}",
+        a.powers
+            .iter()
+            .zip(&fit.coefficients)
+            .map(|(p, c)| format!("{c:.6} x^{p}"))
+            .collect::<Vec<_>>()
+            .join(" + ")
+    );
+    println!(
+        "RMS residual {:.4e}, R^2 = {:.6}, {} points",
+        fit.rms_residual,
+        fit.r_squared,
+        cols[0].len()
+    );
+    if let Some(fr) = fragment {
+        println!("\n{fr}");
+    }
+    Ok(())
+}
+
+fn decay_cmd(a: DecayArgs) -> Result<()> {
+    if a.modes == 0 || a.modes > 6 {
+        return Err(user(format!("--modes must be 1..=6, got {}", a.modes)));
+    }
+    if !(a.fmax.is_finite() && a.fmax > 0.0) {
+        return Err(user(format!("--fmax must be > 0 Hz, got {}", a.fmax)));
+    }
+    let mut cols = a.columns.clone();
+    if cols.speed.is_none() && cols.speed_column.is_none() {
+        cols.speed = Some(1.0); // wind-off: the airspeed is irrelevant here
+    }
+    let recs = load_records(std::slice::from_ref(&a.file), &cols)?;
+    let r = &recs[0];
+    let fs = r.sample_rate();
+    let k0 = ((a.skip.max(0.0)) * fs) as usize;
+    if k0 + 64 >= r.t.len() {
+        return Err(user("--skip leaves too little of the record"));
+    }
+    let modes = identify_modes(
+        &[&r.pitch_deg[k0..], &r.plunge_mm[k0..]],
+        fs,
+        a.modes,
+        a.fmax,
+    )
+    .map_err(|e| user(e.to_string()))?;
+    let mut out = json!({"modes": modes});
+    let mut fragment = None;
+    if let Some(model) = case_model(&a.case)? {
+        if modes.len() >= 2 {
+            let s = model.section();
+            let k = [[s.k_plunge, 0.0], [0.0, s.k_pitch]];
+            let (alpha, beta, c) = rayleigh_damping(s.mass, k, &[modes[0], modes[1]]);
+            let st = &model.case().structure;
+            let b = 0.5 * st.chord_m;
+            let (ma, mt) = (st.airfoil_mass_kg, st.total_mass_kg);
+            // Back to the case file's damping convention (A3).
+            let scale = |i: usize, j: usize| match model.case().conventions.damping {
+                DampingScaling::AsPrinted => 1.0,
+                DampingScaling::PerAirfoilMass => ma,
+                DampingScaling::PerTotalMass => mt,
+                DampingScaling::DimensionalSi => {
+                    ma * if i == j {
+                        if i == 0 {
+                            1.0
+                        } else {
+                            b * b
+                        }
+                    } else {
+                        b
+                    }
+                }
+            };
+            let d = [
+                [c[0][0] * scale(0, 0), c[0][1] * scale(0, 1)],
+                [c[1][0] * scale(1, 0), c[1][1] * scale(1, 1)],
+            ];
+            let fr = format!(
+                "[structure]   # Rayleigh damping alpha = {alpha:.5} 1/s, beta = {beta:.6} s, convention damping = \"{}\"\ndamping = [[{:.5}, {:.5}], [{:.5}, {:.5}]]",
+                serde_json::to_value(model.case().conventions.damping).ok().and_then(|v| v.as_str().map(String::from)).unwrap_or_default(),
+                d[0][0], d[0][1], d[1][0], d[1][1]
+            );
+            out["rayleigh"] = json!({"alpha_per_s": alpha, "beta_s": beta, "damping_eq1_per_s": c, "damping_case_units": d});
+            out["case_fragment"] = json!(fr);
+            fragment = Some(fr);
+        }
+    }
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&out)?);
+        return Ok(());
+    }
+    println!(
+        "Free decay {} ({} samples at {:.1} Hz): identified modes (ERA)",
+        a.file.display(),
+        r.t.len(),
+        fs
+    );
+    for m in &modes {
+        println!(
+            "  {:8.4} Hz   zeta = {:.4}",
+            m.frequency_hz, m.damping_ratio
+        );
+    }
+    if let Some(fr) = fragment {
+        println!("\n{fr}");
+    }
+    Ok(())
+}

@@ -1,0 +1,737 @@
+//! Measured wind-tunnel signals: loading encoder records, experimental bifurcation diagrams,
+//! spectra, the flutter (Hopf) onset estimate, and identification of the section from
+//! wind-off tests (spring laws, modal frequencies and damping, the damping matrix).
+//!
+//! A *record* is one airspeed's time history of pitch and plunge. Records are parsed from CSV
+//! text with a [`ColumnMap`] that names the columns and their units. Rows with a missing or
+//! non-finite value in a used column are dropped (and counted); records are resampled to a
+//! uniform step (the median step) by linear interpolation when the sampling is uneven by more
+//! than 1 %.
+
+use crate::integrate::TimeSeries;
+use crate::response::{cycles, dominant_frequency, summarize, welch, ResponseClass, Summary};
+use crate::{Error, Result};
+use nalgebra::{DMatrix, DVector};
+use serde::{Deserialize, Serialize};
+
+/// Unit of an angle column.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum AngleUnit {
+    /// Degrees.
+    Deg,
+    /// Radians.
+    Rad,
+}
+
+/// Unit of a length column.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum LengthUnit {
+    /// Millimetres.
+    Mm,
+    /// Metres.
+    M,
+}
+
+/// Unit of the time column.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TimeUnit {
+    /// Seconds.
+    S,
+    /// Milliseconds.
+    Ms,
+}
+
+/// Names and units of the columns of a measured CSV file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ColumnMap {
+    /// Time column.
+    pub time: String,
+    /// Unit of the time column.
+    pub time_unit: TimeUnit,
+    /// Pitch column (structural pitch or incidence; the mean is kept).
+    pub pitch: String,
+    /// Unit of the pitch column.
+    pub pitch_unit: AngleUnit,
+    /// Plunge column (positive down).
+    pub plunge: String,
+    /// Unit of the plunge column.
+    pub plunge_unit: LengthUnit,
+    /// Airspeed column (m/s) for long-format files holding several airspeeds.
+    pub speed: Option<String>,
+}
+
+impl Default for ColumnMap {
+    /// The columns of the `timeseries.csv` that `stallflutter simulate --out` writes.
+    fn default() -> Self {
+        Self {
+            time: "t_s".into(),
+            time_unit: TimeUnit::S,
+            pitch: "pitch_deg".into(),
+            pitch_unit: AngleUnit::Deg,
+            plunge: "plunge_mm".into(),
+            plunge_unit: LengthUnit::Mm,
+            speed: None,
+        }
+    }
+}
+
+/// One airspeed's measured time history, in the library's units.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Record {
+    /// Airspeed (m/s).
+    pub speed_m_s: f64,
+    /// Time (s), uniform.
+    pub t: Vec<f64>,
+    /// Pitch (deg).
+    pub pitch_deg: Vec<f64>,
+    /// Plunge (mm).
+    pub plunge_mm: Vec<f64>,
+    /// Rows dropped for missing or non-finite values.
+    pub dropped_rows: usize,
+    /// Whether the record was resampled to a uniform step.
+    pub resampled: bool,
+}
+
+impl Record {
+    /// Sample rate (Hz).
+    pub fn sample_rate(&self) -> f64 {
+        (self.t.len() - 1) as f64 / (self.t[self.t.len() - 1] - self.t[0])
+    }
+
+    fn series(&self) -> TimeSeries {
+        TimeSeries {
+            t: self.t.clone(),
+            pitch_deg: self.pitch_deg.clone(),
+            plunge_mm: self.plunge_mm.clone(),
+            ..TimeSeries::default()
+        }
+    }
+}
+
+fn col(header: &csv::StringRecord, name: &str, source: &str) -> Result<usize> {
+    header.iter().position(|h| h.trim() == name).ok_or_else(|| {
+        Error::invalid(
+            "columns",
+            format!(
+                "{source}: no column `{name}` (columns: {})",
+                header.iter().collect::<Vec<_>>().join(", ")
+            ),
+        )
+    })
+}
+
+/// Parse CSV text into records: one per distinct airspeed of the `speed` column, or one record
+/// at `speed_m_s` if the map has no speed column. `source` names the text in messages.
+pub fn parse_records(
+    text: &str,
+    map: &ColumnMap,
+    speed_m_s: Option<f64>,
+    source: &str,
+) -> Result<Vec<Record>> {
+    let mut rdr = csv::ReaderBuilder::new()
+        .comment(Some(b'#'))
+        .trim(csv::Trim::All)
+        .flexible(true)
+        .from_reader(text.as_bytes());
+    let header = rdr
+        .headers()
+        .map_err(|e| Error::Parse(format!("{source}: {e}")))?
+        .clone();
+    let it = col(&header, &map.time, source)?;
+    let ip = col(&header, &map.pitch, source)?;
+    let ih = col(&header, &map.plunge, source)?;
+    let iu = match &map.speed {
+        Some(s) => Some(col(&header, s, source)?),
+        None => None,
+    };
+    if iu.is_none() && !speed_m_s.is_some_and(|u| u.is_finite() && u > 0.0) {
+        return Err(Error::invalid(
+            "speed",
+            format!("{source}: the airspeed is unknown (no speed column and no airspeed given)"),
+        ));
+    }
+    let ts = match map.time_unit {
+        TimeUnit::S => 1.0,
+        TimeUnit::Ms => 1e-3,
+    };
+    let ps = match map.pitch_unit {
+        AngleUnit::Deg => 1.0,
+        AngleUnit::Rad => 180.0 / std::f64::consts::PI,
+    };
+    let hs = match map.plunge_unit {
+        LengthUnit::Mm => 1.0,
+        LengthUnit::M => 1e3,
+    };
+    // speed bits -> (rows)
+    let mut groups: Vec<(f64, Vec<[f64; 3]>, usize)> = Vec::new();
+    for rec in rdr.records() {
+        let rec = rec.map_err(|e| Error::Parse(format!("{source}: {e}")))?;
+        let get = |i: usize| {
+            rec.get(i)
+                .and_then(|v| v.parse::<f64>().ok())
+                .filter(|v| v.is_finite())
+        };
+        let u = match iu {
+            Some(i) => get(i),
+            None => speed_m_s,
+        };
+        let vals = (get(it), get(ip), get(ih), u);
+        let key = u.unwrap_or(f64::NAN);
+        let gi = match groups.iter().position(|g| g.0 == key) {
+            Some(g) => g,
+            None if key.is_finite() => {
+                groups.push((key, Vec::new(), 0));
+                groups.len() - 1
+            }
+            None => {
+                // A row without airspeed: count it against the first group.
+                if let Some(g) = groups.first_mut() {
+                    g.2 += 1;
+                }
+                continue;
+            }
+        };
+        match vals {
+            (Some(t), Some(p), Some(h), Some(_)) => groups[gi].1.push([t * ts, p * ps, h * hs]),
+            _ => groups[gi].2 += 1,
+        }
+    }
+    let mut out = Vec::new();
+    for (u, mut rows, dropped) in groups {
+        rows.sort_by(|a, b| a[0].total_cmp(&b[0]));
+        rows.dedup_by(|a, b| a[0] == b[0]);
+        if rows.len() < 16 {
+            return Err(Error::invalid(
+                "rows",
+                format!(
+                    "{source}: airspeed {u} m/s has only {} valid rows (need 16)",
+                    rows.len()
+                ),
+            ));
+        }
+        out.push(uniform(u, &rows, dropped));
+    }
+    if out.is_empty() {
+        return Err(Error::invalid("rows", format!("{source}: no data rows")));
+    }
+    out.sort_by(|a, b| a.speed_m_s.total_cmp(&b.speed_m_s));
+    Ok(out)
+}
+
+/// Make a record uniform in time (median step) by linear interpolation if needed.
+fn uniform(u: f64, rows: &[[f64; 3]], dropped: usize) -> Record {
+    let mut dts: Vec<f64> = rows.windows(2).map(|w| w[1][0] - w[0][0]).collect();
+    dts.sort_by(f64::total_cmp);
+    let med = dts[dts.len() / 2];
+    let uneven = dts.iter().any(|d| (d - med).abs() > 0.01 * med);
+    if !uneven {
+        return Record {
+            speed_m_s: u,
+            t: rows.iter().map(|r| r[0]).collect(),
+            pitch_deg: rows.iter().map(|r| r[1]).collect(),
+            plunge_mm: rows.iter().map(|r| r[2]).collect(),
+            dropped_rows: dropped,
+            resampled: false,
+        };
+    }
+    let t0 = rows[0][0];
+    let n = ((rows[rows.len() - 1][0] - t0) / med).floor() as usize + 1;
+    let mut t = Vec::with_capacity(n);
+    let mut p = Vec::with_capacity(n);
+    let mut h = Vec::with_capacity(n);
+    let mut j = 0;
+    for i in 0..n {
+        let ti = t0 + i as f64 * med;
+        while j + 2 < rows.len() && rows[j + 1][0] < ti {
+            j += 1;
+        }
+        let (a, b) = (rows[j], rows[j + 1]);
+        let w = ((ti - a[0]) / (b[0] - a[0])).clamp(0.0, 1.0);
+        t.push(ti);
+        p.push(a[1] + w * (b[1] - a[1]));
+        h.push(a[2] + w * (b[2] - a[2]));
+    }
+    Record {
+        speed_m_s: u,
+        t,
+        pitch_deg: p,
+        plunge_mm: h,
+        dropped_rows: dropped,
+        resampled: true,
+    }
+}
+
+/// Settled statistics of one record (the same columns as a model sweep point).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MeasuredPoint {
+    /// Airspeed (m/s).
+    pub speed_m_s: f64,
+    /// Summary of the settled part (same definitions as for simulations).
+    pub summary: Summary,
+    /// Fundamental frequency (Hz) and the PSD ratio of harmonics 2..=4 to the fundamental.
+    pub harmonics: Vec<f64>,
+}
+
+/// Settled statistics of every record over its last `settle_fraction`.
+pub fn bifurcation(records: &[Record], settle_fraction: f64) -> Vec<MeasuredPoint> {
+    records
+        .iter()
+        .map(|r| {
+            let s = summarize(&r.series(), settle_fraction, false);
+            let harmonics = harmonic_ratios(r, settle_fraction, s.frequency_hz);
+            MeasuredPoint {
+                speed_m_s: r.speed_m_s,
+                summary: s,
+                harmonics,
+            }
+        })
+        .collect()
+}
+
+fn harmonic_ratios(r: &Record, settle: f64, f0: Option<f64>) -> Vec<f64> {
+    let Some(f0) = f0 else { return Vec::new() };
+    let k0 = ((1.0 - settle) * r.t.len() as f64) as usize;
+    let fs = r.sample_rate();
+    let x = &r.pitch_deg[k0..];
+    let (f, p) = welch(x, fs, x.len().min((8.0 * fs) as usize));
+    let df = f[1] - f[0];
+    let peak = |fc: f64| -> f64 {
+        let k = (fc / df).round() as usize;
+        (k.saturating_sub(2)..=(k + 2).min(p.len() - 1))
+            .map(|i| p[i])
+            .fold(0.0, f64::max)
+    };
+    let p1 = peak(f0);
+    (2..=4)
+        .filter(|h| (*h as f64) * f0 < 0.5 * fs)
+        .map(|h| peak(h as f64 * f0) / p1)
+        .collect()
+}
+
+/// Welch PSD of pitch and plunge of one record's settled part: `(f Hz, pitch deg²/Hz, plunge mm²/Hz)`.
+pub fn spectra(r: &Record, settle_fraction: f64, segment_s: f64) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    let k0 = ((1.0 - settle_fraction.clamp(0.0, 1.0)) * r.t.len() as f64) as usize;
+    let fs = r.sample_rate();
+    let n = (segment_s * fs) as usize;
+    let (f, pp) = welch(&r.pitch_deg[k0..], fs, n);
+    let (_, ph) = welch(&r.plunge_mm[k0..], fs, n);
+    (f, pp, ph)
+}
+
+/// Flutter-onset estimate from measured records.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct OnsetEstimate {
+    /// Combined estimate (inverse-variance weighted where both exist) (m/s).
+    pub onset_speed_m_s: Option<f64>,
+    /// One-sigma uncertainty of the combined estimate (m/s).
+    pub onset_uncertainty_m_s: Option<f64>,
+    /// From the LCO amplitudes: zero of a straight-line fit of pp² vs U (m/s).
+    pub onset_from_amplitude_m_s: Option<f64>,
+    /// One-sigma uncertainty of that zero (m/s).
+    pub amplitude_uncertainty_m_s: Option<f64>,
+    /// From the subcritical decays: zero of a straight-line fit of the damping ratio vs U (m/s).
+    pub onset_from_damping_m_s: Option<f64>,
+    /// One-sigma uncertainty of that zero (m/s).
+    pub damping_uncertainty_m_s: Option<f64>,
+    /// Damping ratio of each decaying record `(U, zeta)`.
+    pub damping_points: Vec<(f64, f64)>,
+    /// Pitch peak-to-peak of each LCO record used `(U, pp deg)`.
+    pub amplitude_points: Vec<(f64, f64)>,
+}
+
+/// Zero crossing `x0 = -a/b` of a least-squares line `y = a + b x` with its one-sigma
+/// uncertainty (delta method from the fit's covariance).
+pub fn line_zero(pts: &[(f64, f64)]) -> Option<(f64, f64)> {
+    let n = pts.len();
+    if n < 2 {
+        return None;
+    }
+    let nf = n as f64;
+    let mx = pts.iter().map(|p| p.0).sum::<f64>() / nf;
+    let my = pts.iter().map(|p| p.1).sum::<f64>() / nf;
+    let sxx: f64 = pts.iter().map(|p| (p.0 - mx).powi(2)).sum();
+    if sxx <= 0.0 {
+        return None;
+    }
+    let b = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum::<f64>() / sxx;
+    if b == 0.0 {
+        return None;
+    }
+    let a = my - b * mx;
+    let x0 = -a / b;
+    let s2 = if n > 2 {
+        pts.iter().map(|p| (p.1 - a - b * p.0).powi(2)).sum::<f64>() / (nf - 2.0)
+    } else {
+        0.0
+    };
+    // var(x0) = (s^2 / b^2) (1/n + (x0 - mx)^2 / sxx)
+    let var = s2 / (b * b) * (1.0 / nf + (x0 - mx).powi(2) / sxx);
+    Some((x0, var.sqrt()))
+}
+
+/// Envelope decay rate `sigma` (1/s) and frequency (Hz) of a free decay: cycles of the whole
+/// record after its first 5 %, from the first one with at least half the largest peak-to-peak,
+/// for as long as they stay above the noise floor — 10 % of the largest peak-to-peak and twice
+/// the peak-to-peak of the record's last 5 % (noise, quantisation, drift) — and keep their
+/// period within 20 % of the first kept cycles'; least-squares slope of `ln(pp)`. `None` with
+/// fewer than three such cycles.
+pub fn decay_rate(t: &[f64], x: &[f64]) -> Option<(f64, f64)> {
+    decay_fit(t, x).map(|(g, f, _)| (g, f))
+}
+
+/// [`decay_rate`] with the number of cycles used.
+fn decay_fit(t: &[f64], x: &[f64]) -> Option<(f64, f64, usize)> {
+    let n = t.len();
+    let k0 = n / 20;
+    let tail = &x[n - n / 20..];
+    let tail_pp = tail.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+        - tail.iter().copied().fold(f64::INFINITY, f64::min);
+    let cyc = cycles(&t[k0..], &x[k0..]);
+    let max_pp = cyc.iter().map(|c| c.pp).fold(0.0, f64::max);
+    let floor = (0.1 * max_pp).max(2.0 * tail_pp);
+    let first = cyc.iter().position(|c| c.pp >= 0.5 * max_pp)?;
+    let p0 = cyc[first].period;
+    let kept: Vec<_> = cyc[first..]
+        .iter()
+        .take_while(|c| c.pp >= floor && (c.period - p0).abs() <= 0.2 * p0)
+        .copied()
+        .collect();
+    if kept.len() < 3 {
+        return None;
+    }
+    let f = kept.len() as f64 / kept.iter().map(|c| c.period).sum::<f64>();
+    crate::response::growth_rate(&kept).map(|g| (g, f, kept.len()))
+}
+
+/// Estimate the Hopf onset from records at several airspeeds.
+///
+/// * Amplitude: the LCO records (class `lco` or `growing`, pitch pp above `floor_deg`) with the
+///   `n_fit` lowest airspeeds; fit `pp² = m (U - U_0)`; `U_0` is the estimate (supercritical
+///   onset: the amplitude grows like `sqrt(U - U_0)`).
+/// * Damping: each decaying record's damping ratio `zeta = -sigma / (2 pi f)` from its envelope
+///   decay rate and frequency ([`decay_rate`], on pitch or plunge, whichever has more cycles
+///   above its noise floor); fit `zeta` against `U` over the `n_fit` highest
+///   decaying airspeeds and extrapolate to zero.
+///
+/// The combined estimate is the inverse-variance mean of the two; its uncertainty is the
+/// larger of the combined one-sigma value and half the difference of the two estimates.
+pub fn onset(
+    records: &[Record],
+    settle_fraction: f64,
+    n_fit: usize,
+    floor_deg: f64,
+) -> OnsetEstimate {
+    let mut amp = Vec::new();
+    let mut damp = Vec::new();
+    for r in records {
+        let s = summarize(&r.series(), settle_fraction, false);
+        match s.response {
+            ResponseClass::Lco | ResponseClass::Growing if s.pitch_pp_deg > floor_deg => {
+                amp.push((r.speed_m_s, s.pitch_pp_deg));
+            }
+            _ => {
+                // The better-resolved of the two signals (more cycles above its noise floor).
+                let best = [decay_fit(&r.t, &r.pitch_deg), decay_fit(&r.t, &r.plunge_mm)]
+                    .into_iter()
+                    .flatten()
+                    .max_by_key(|d| d.2);
+                if let Some((sig, f, _)) = best {
+                    if sig < 0.0 {
+                        damp.push((r.speed_m_s, -sig / (2.0 * std::f64::consts::PI * f)));
+                    }
+                }
+            }
+        }
+    }
+    amp.sort_by(|a, b| a.0.total_cmp(&b.0));
+    damp.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let a_fit: Vec<(f64, f64)> = amp.iter().take(n_fit).map(|p| (p.0, p.1 * p.1)).collect();
+    let d_fit: Vec<(f64, f64)> = damp.iter().rev().take(n_fit).copied().collect();
+    let fa = line_zero(&a_fit);
+    let fd = line_zero(&d_fit);
+    let (comb, unc) = match (fa, fd) {
+        (Some((a, sa)), Some((d, sd))) if sa > 0.0 && sd > 0.0 => {
+            let (wa, wd) = (1.0 / (sa * sa), 1.0 / (sd * sd));
+            let m = (wa * a + wd * d) / (wa + wd);
+            // Inflate by the disagreement of the two methods when it exceeds their errors.
+            let u = (1.0 / (wa + wd)).sqrt().max(0.5 * (a - d).abs());
+            (Some(m), Some(u))
+        }
+        (Some((a, sa)), Some((d, sd))) => (
+            Some(0.5 * (a + d)),
+            Some(sa.max(sd).max(0.5 * (a - d).abs())),
+        ),
+        (Some((a, sa)), None) => (Some(a), Some(sa)),
+        (None, Some((d, sd))) => (Some(d), Some(sd)),
+        (None, None) => (None, None),
+    };
+    OnsetEstimate {
+        onset_speed_m_s: comb,
+        onset_uncertainty_m_s: unc,
+        onset_from_amplitude_m_s: fa.map(|x| x.0),
+        amplitude_uncertainty_m_s: fa.map(|x| x.1),
+        onset_from_damping_m_s: fd.map(|x| x.0),
+        damping_uncertainty_m_s: fd.map(|x| x.1),
+        damping_points: damp,
+        amplitude_points: amp,
+    }
+}
+
+/// Least-squares fit of a restoring law `F(x) = sum_k c_k x^k` over the chosen `powers`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SpringFit {
+    /// Powers fitted.
+    pub powers: Vec<u32>,
+    /// Coefficients, one per power (unit of F per unit of x^k).
+    pub coefficients: Vec<f64>,
+    /// Residuals `F_i - fit(x_i)`.
+    pub residuals: Vec<f64>,
+    /// RMS residual.
+    pub rms_residual: f64,
+    /// Coefficient of determination.
+    pub r_squared: f64,
+}
+
+/// Fit `F(x)` (e.g. static moment vs angle, force vs displacement) by least squares (SVD).
+pub fn fit_spring(x: &[f64], f: &[f64], powers: &[u32]) -> Result<SpringFit> {
+    if x.len() != f.len() || x.len() < powers.len() + 1 {
+        return Err(Error::invalid(
+            "data",
+            format!(
+                "need equally long x and F with more than {} points",
+                powers.len()
+            ),
+        ));
+    }
+    if powers.is_empty() {
+        return Err(Error::invalid("powers", "give at least one power"));
+    }
+    if x.iter().chain(f).any(|v| !v.is_finite()) {
+        return Err(Error::invalid(
+            "data",
+            "non-finite value in the spring data",
+        ));
+    }
+    let a = DMatrix::from_fn(x.len(), powers.len(), |i, j| x[i].powi(powers[j] as i32));
+    let b = DVector::from_column_slice(f);
+    let svd = a.clone().svd(true, true);
+    let c = svd
+        .solve(&b, 1e-12)
+        .map_err(|e| Error::Numerical(format!("spring fit: {e}")))?;
+    let res: Vec<f64> = (0..x.len()).map(|i| f[i] - (a.row(i) * &c)[0]).collect();
+    let mean = f.iter().sum::<f64>() / f.len() as f64;
+    let ss_tot: f64 = f.iter().map(|v| (v - mean).powi(2)).sum();
+    let ss_res: f64 = res.iter().map(|r| r * r).sum();
+    Ok(SpringFit {
+        powers: powers.to_vec(),
+        coefficients: c.iter().copied().collect(),
+        rms_residual: (ss_res / res.len() as f64).sqrt(),
+        r_squared: if ss_tot > 0.0 {
+            1.0 - ss_res / ss_tot
+        } else {
+            1.0
+        },
+        residuals: res,
+    })
+}
+
+/// One identified mode of a free decay.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct IdentifiedMode {
+    /// Damped frequency (Hz).
+    pub frequency_hz: f64,
+    /// Damping ratio.
+    pub damping_ratio: f64,
+}
+
+/// Modal frequencies and damping ratios of a free decay of one or more signals by the
+/// eigensystem realization algorithm (ERA, Juang & Pappa 1985): block Hankel matrices of the
+/// (mean-removed) signals, SVD truncated to `2 n_modes`, discrete eigenvalues mapped to
+/// continuous ones. Signals are decimated so that the highest frequency of interest
+/// `f_max_hz` is well resolved. Modes are sorted by frequency.
+pub fn identify_modes(
+    signals: &[&[f64]],
+    fs: f64,
+    n_modes: usize,
+    f_max_hz: f64,
+) -> Result<Vec<IdentifiedMode>> {
+    if signals.is_empty() || n_modes == 0 {
+        return Err(Error::invalid(
+            "signals",
+            "need at least one signal and one mode",
+        ));
+    }
+    let n = signals.iter().map(|s| s.len()).min().unwrap_or(0);
+    // Decimate to ~20 samples per period of f_max.
+    let step = ((fs / (20.0 * f_max_hz)).floor() as usize).max(1);
+    let fs_d = fs / step as f64;
+    let m = signals.len();
+    let data: Vec<Vec<f64>> = signals
+        .iter()
+        .map(|s| {
+            let mean = s[..n].iter().sum::<f64>() / n as f64;
+            (0..n).step_by(step).map(|i| s[i] - mean).collect()
+        })
+        .collect();
+    let nd = data[0].len();
+    let rows = (4 * n_modes).max(8);
+    let cols = nd.saturating_sub(rows + 1);
+    if cols < 2 * rows {
+        return Err(Error::invalid(
+            "signals",
+            "record too short for the identification",
+        ));
+    }
+    let h = |shift: usize| DMatrix::from_fn(rows * m, cols, |r, c| data[r % m][r / m + c + shift]);
+    let h0 = h(0);
+    let h1 = h(1);
+    let svd = h0.svd(true, true);
+    let (u, vt) = (
+        svd.u
+            .ok_or_else(|| Error::Numerical("ERA: SVD failed".into()))?,
+        svd.v_t
+            .ok_or_else(|| Error::Numerical("ERA: SVD failed".into()))?,
+    );
+    let r = (2 * n_modes).min(svd.singular_values.len());
+    let ur = u.columns(0, r);
+    let vr = vt.rows(0, r);
+    let s_inv_sqrt =
+        DMatrix::from_diagonal(&svd.singular_values.rows(0, r).map(|s| 1.0 / s.sqrt()));
+    let a = &s_inv_sqrt * ur.transpose() * &h1 * vr.transpose() * &s_inv_sqrt;
+    let ev = a.complex_eigenvalues();
+    let mut modes: Vec<IdentifiedMode> = ev
+        .iter()
+        .filter(|z| z.im > 1e-9)
+        .map(|z| {
+            let l = z.ln() * fs_d;
+            let wn = l.norm();
+            IdentifiedMode {
+                frequency_hz: l.im / (2.0 * std::f64::consts::PI),
+                damping_ratio: -l.re / wn,
+            }
+        })
+        .collect();
+    modes.sort_by(|a, b| a.frequency_hz.total_cmp(&b.frequency_hz));
+    Ok(modes)
+}
+
+/// Rayleigh damping `C = alpha M + beta K` matching the damping ratios of two modes
+/// (`zeta_i = alpha / (2 w_i) + beta w_i / 2`), in the units of `M` and `K` (for the
+/// nondimensional Eq. 1 matrices: 1/s). Returns `(alpha, beta, C)`.
+pub fn rayleigh_damping(
+    m: [[f64; 2]; 2],
+    k: [[f64; 2]; 2],
+    modes: &[IdentifiedMode; 2],
+) -> (f64, f64, [[f64; 2]; 2]) {
+    let w: Vec<f64> = modes
+        .iter()
+        .map(|md| {
+            2.0 * std::f64::consts::PI * md.frequency_hz
+                / (1.0 - md.damping_ratio.powi(2)).max(1e-12).sqrt()
+        })
+        .collect();
+    let (w1, w2) = (w[0], w[1]);
+    let (z1, z2) = (modes[0].damping_ratio, modes[1].damping_ratio);
+    // [1/(2w1) w1/2; 1/(2w2) w2/2] [alpha; beta] = [z1; z2]
+    let det = 1.0 / (2.0 * w1) * w2 / 2.0 - w1 / 2.0 / (2.0 * w2);
+    let alpha = (z1 * w2 / 2.0 - w1 / 2.0 * z2) / det;
+    let beta = (1.0 / (2.0 * w1) * z2 - 1.0 / (2.0 * w2) * z1) / det;
+    let c = [
+        [
+            alpha * m[0][0] + beta * k[0][0],
+            alpha * m[0][1] + beta * k[0][1],
+        ],
+        [
+            alpha * m[1][0] + beta * k[1][0],
+            alpha * m[1][1] + beta * k[1][1],
+        ],
+    ];
+    (alpha, beta, c)
+}
+
+/// Frequency of a record's pitch signal over its settled part (Hz) — a convenience for
+/// single-record checks.
+pub fn record_frequency(r: &Record, settle_fraction: f64) -> Option<f64> {
+    let k0 = ((1.0 - settle_fraction) * r.t.len() as f64) as usize;
+    dominant_frequency(&r.pitch_deg[k0..], r.sample_rate())
+}
+
+/// Number of cycles in a record's pitch signal (all of it).
+pub fn record_cycles(r: &Record) -> usize {
+    cycles(&r.t, &r.pitch_deg).len()
+}
+
+/// Imperfections of a measurement chain, for synthetic test data: sensor noise, a drifting
+/// offset, a 2nd-order Butterworth anti-aliasing low-pass and encoder quantisation (in that
+/// order, as in a rig with an analog filter in front of an encoder count readout).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Rig {
+    /// Gaussian noise, one sigma (unit of the signal).
+    pub noise: f64,
+    /// Quantisation step (unit of the signal); 0 for none.
+    pub quantum: f64,
+    /// Linear drift of the offset (unit of the signal per second).
+    pub drift_per_s: f64,
+    /// Low-pass cut-off (Hz); 0 for none.
+    pub cutoff_hz: f64,
+}
+
+impl Rig {
+    /// Pass `x` (sampled at `fs` Hz) through the rig; `seed` makes the noise reproducible.
+    pub fn apply(&self, x: &[f64], fs: f64, seed: u64) -> Vec<f64> {
+        let mut rng = seed.max(1);
+        let mut uniform = move || {
+            rng ^= rng >> 12;
+            rng ^= rng << 25;
+            rng ^= rng >> 27;
+            ((rng.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+        };
+        let noisy: Vec<f64> = x
+            .iter()
+            .enumerate()
+            .map(|(i, v)| {
+                let (a, b) = (uniform(), uniform());
+                let g = (-2.0 * a.ln()).sqrt() * (2.0 * std::f64::consts::PI * b).cos();
+                v + self.noise * g + self.drift_per_s * i as f64 / fs
+            })
+            .collect();
+        let filtered = if self.cutoff_hz > 0.0 && self.cutoff_hz < 0.5 * fs {
+            butterworth2(&noisy, fs, self.cutoff_hz)
+        } else {
+            noisy
+        };
+        if self.quantum > 0.0 {
+            filtered.iter().map(|v| (v / self.quantum).round() * self.quantum).collect()
+        } else {
+            filtered
+        }
+    }
+}
+
+/// 2nd-order Butterworth low-pass by the bilinear transform, applied causally (like an analog
+/// filter: it also delays the signal).
+pub fn butterworth2(x: &[f64], fs: f64, fc: f64) -> Vec<f64> {
+    if x.is_empty() {
+        return Vec::new();
+    }
+    let k = (std::f64::consts::PI * fc / fs).tan();
+    let q = std::f64::consts::FRAC_1_SQRT_2;
+    let norm = 1.0 / (1.0 + k / q + k * k);
+    let (b0, b1, b2) = (k * k * norm, 2.0 * k * k * norm, k * k * norm);
+    let (a1, a2) = (2.0 * (k * k - 1.0) * norm, (1.0 - k / q + k * k) * norm);
+    let (mut x1, mut x2, mut y1, mut y2) = (x[0], x[0], x[0], x[0]);
+    x.iter()
+        .map(|&v| {
+            let y = b0 * v + b1 * x1 + b2 * x2 - a1 * y1 - a2 * y2;
+            x2 = x1;
+            x1 = v;
+            y2 = y1;
+            y1 = y;
+            y
+        })
+        .collect()
+}
