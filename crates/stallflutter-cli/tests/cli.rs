@@ -330,3 +330,50 @@ fn reproduce_writes_figures_data_summary_and_report() {
     }
     assert!(dir.join("bifurcation.csv").exists());
 }
+
+#[test]
+fn measured_onset_reads_simulate_outputs_end_to_end() {
+    let root = tmpdir("runs");
+    let mut files = Vec::new();
+    for u in ["12", "12.5", "13", "13.8", "14.2", "14.6"] {
+        let d = root.join(format!("u{u}"));
+        let out = run(&[
+            "simulate",
+            "--speed",
+            u,
+            "--duration",
+            "30",
+            "--out",
+            d.to_str().unwrap(),
+        ]);
+        assert!(out.status.success());
+        files.push(d.join("timeseries.csv").to_str().unwrap().to_string());
+    }
+    let mut args = vec!["measured", "onset"];
+    args.extend(files.iter().map(|s| s.as_str()));
+    args.push("--json");
+    let v = json(&run(&args));
+    for k in [
+        "onset_speed_m_s",
+        "onset_uncertainty_m_s",
+        "onset_from_amplitude_m_s",
+        "onset_from_damping_m_s",
+    ] {
+        assert!(v[k].as_f64().is_some(), "{k}: {v}");
+    }
+    let flutter = json(&run(&["flutter", "--json"]))["results"][0]["flutter_speed_m_s"]
+        .as_f64()
+        .unwrap();
+    let u = v["onset_speed_m_s"].as_f64().unwrap();
+    let s = v["onset_uncertainty_m_s"].as_f64().unwrap();
+    // Clean model data: the combined estimate lies within two of its sigmas (plus the 0.05 m/s
+    // the damping fit can be off on three points) of the eigenvalue flutter speed.
+    assert!(
+        (u - flutter).abs() <= 2.0 * s + 0.05,
+        "{u} ± {s} vs {flutter}"
+    );
+    // A missing column is a user error naming it.
+    let out = run(&["measured", "onset", &files[0], "--pitch", "theta"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no column `theta`"));
+}

@@ -276,12 +276,27 @@ pub struct MeasuredPoint {
     pub harmonics: Vec<f64>,
 }
 
-/// Settled statistics of every record over its last `settle_fraction`.
+/// Settled statistics of every record over its last `settle_fraction` (the same summary as for
+/// simulations, except that settled motion below 5 % of the record's largest pitch
+/// peak-to-peak is classed `decaying`: the noise floor of a decayed record).
 pub fn bifurcation(records: &[Record], settle_fraction: f64) -> Vec<MeasuredPoint> {
     records
         .iter()
         .map(|r| {
-            let s = summarize(&r.series(), settle_fraction, false);
+            let mut s = summarize(&r.series(), settle_fraction, false);
+            // A measured record never comes to rest exactly: what remains after a decay is
+            // noise, quantisation and drift. Settled motion below 5 % of the record's largest
+            // peak-to-peak (the disturbance) counts as decayed, and has no frequency.
+            let whole = r
+                .pitch_deg
+                .iter()
+                .copied()
+                .fold(f64::NEG_INFINITY, f64::max)
+                - r.pitch_deg.iter().copied().fold(f64::INFINITY, f64::min);
+            if s.pitch_pp_deg < 0.05 * whole {
+                s.response = ResponseClass::Decaying;
+                s.frequency_hz = None;
+            }
             let harmonics = harmonic_ratios(r, settle_fraction, s.frequency_hz);
             MeasuredPoint {
                 speed_m_s: r.speed_m_s,
@@ -705,7 +720,10 @@ impl Rig {
             noisy
         };
         if self.quantum > 0.0 {
-            filtered.iter().map(|v| (v / self.quantum).round() * self.quantum).collect()
+            filtered
+                .iter()
+                .map(|v| (v / self.quantum).round() * self.quantum)
+                .collect()
         } else {
             filtered
         }

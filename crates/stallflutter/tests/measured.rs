@@ -24,7 +24,12 @@ impl Rng {
 
 /// Rig imperfections: noise (1-sigma), quantisation step, 50 Hz low-pass, linear drift per s.
 fn rig(x: &[f64], fs: f64, noise: f64, quantum: f64, drift: f64, rng: &mut Rng) -> Vec<f64> {
-    let r = Rig { noise, quantum, drift_per_s: drift, cutoff_hz: 50.0 };
+    let r = Rig {
+        noise,
+        quantum,
+        drift_per_s: drift,
+        cutoff_hz: 50.0,
+    };
     r.apply(x, fs, (rng.uniform() * 1e15) as u64 + 1)
 }
 
