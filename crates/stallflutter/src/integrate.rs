@@ -31,7 +31,7 @@ pub enum Scheme {
 /// Initial disturbance, in the section's generalised coordinates.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Initial {
-    /// Plunge `hb` (semichords... per convention A1, `h = L hb`).
+    /// Dimensionless plunge `hb` (the plunge is `h = L hb`, `L` per convention A1).
     pub hb: f64,
     /// Structural pitch `tb` (rad).
     pub tb: f64,
