@@ -10,6 +10,7 @@ use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+mod pitching;
 mod plots;
 mod reproduce;
 
@@ -39,6 +40,9 @@ enum Command {
     Sweep(SweepArgs),
     /// Regenerate every analysis of dos Santos et al. (2017): figures, CSV, summary.json, report.html.
     Reproduce(ReproduceArgs),
+    /// Prescribed pitching motion (aerodynamic model alone): converged cycle, loops, and the
+    /// comparison with a measured frame (NASA TM-84245 CSV).
+    Pitching(pitching::PitchingArgs),
     /// Case files.
     Case {
         #[command(subcommand)]
@@ -236,6 +240,7 @@ fn run(cli: Cli) -> Result<()> {
         Command::Stability(a) => stability(a),
         Command::Sweep(a) => sweep_cmd(a),
         Command::Reproduce(a) => reproduce_cmd(a),
+        Command::Pitching(a) => pitching::run(a),
         Command::Case { command } => match command {
             CaseCommand::Show => {
                 print!("{}", stallflutter::case::DOS_SANTOS_2017_TOML);

@@ -195,9 +195,9 @@ fn phis(z: f64) -> [f64; 3] {
     }
 }
 
-/// ETDRK4 coefficients of one diagonal entry for step `h`.
+/// ETDRK4 coefficients of one diagonal entry for step `h` (shared with [`crate::driver`]).
 #[derive(Debug, Clone, Copy, Default)]
-struct Coef {
+pub(crate) struct Coef {
     e: f64,
     e2: f64,
     p2: f64,
@@ -207,7 +207,8 @@ struct Coef {
 }
 
 impl Coef {
-    fn new(c: f64, h: f64) -> Self {
+    /// Coefficients for the decay rate `c` (1/s) and step `h` (s).
+    pub(crate) fn new(c: f64, h: f64) -> Self {
         let z = c * h;
         let [p1, p2, p3] = phis(z);
         let [q1, _, _] = phis(0.5 * z);
@@ -274,35 +275,62 @@ impl<'a, A: AeroModel> Stepper<'a, A> {
     /// state.
     #[inline]
     pub fn step(&self, y: &StateVec, n1: &StateVec, mode: &A::Mode) -> StateVec {
-        let n = self.n;
-        let c = &self.coef;
         let half = self.sys.aero.advance(mode, 0.5 * self.h);
         let full = self.sys.aero.advance(mode, self.h);
-        let mut a = [0.0; MAX_STATES];
-        let mut b = [0.0; MAX_STATES];
-        let mut cc = [0.0; MAX_STATES];
-        let mut na = [0.0; MAX_STATES];
-        let mut nb = [0.0; MAX_STATES];
-        let mut nc = [0.0; MAX_STATES];
-        for i in 0..n {
-            a[i] = c[i].e2 * y[i] + c[i].p2 * n1[i];
-        }
-        self.nonlinear(&a, &half, &mut na);
-        for i in 0..n {
-            b[i] = c[i].e2 * y[i] + c[i].p2 * na[i];
-        }
-        self.nonlinear(&b, &half, &mut nb);
-        for i in 0..n {
-            cc[i] = c[i].e2 * a[i] + c[i].p2 * (2.0 * nb[i] - n1[i]);
-        }
-        self.nonlinear(&cc, &full, &mut nc);
-        let mut out = [0.0; MAX_STATES];
-        for i in 0..n {
-            out[i] =
-                c[i].e * y[i] + c[i].f1 * n1[i] + 2.0 * c[i].f2 * (na[i] + nb[i]) + c[i].f3 * nc[i];
-        }
-        out
+        etdrk4_step(&self.coef, self.n, y, n1, |stage, x, out| {
+            let m = match stage {
+                Stage::Half => &half,
+                Stage::Full => &full,
+            };
+            self.nonlinear(x, m, out);
+        })
     }
+}
+
+/// Where an ETDRK4 stage evaluates the nonlinear part: at the middle or the end of the step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Stage {
+    /// `t + h/2` (stages 2 and 3).
+    Half,
+    /// `t + h` (stage 4).
+    Full,
+}
+
+/// One ETDRK4 step (Cox & Matthews 2002) of `y' = L y + N(t, y)` with diagonal `L` (the
+/// coefficients `c`, first `n` entries used), from `y` with `n1 = N(t, y)` known. `nonlinear`
+/// evaluates `N` at a stage's time and state into its last argument.
+#[inline]
+pub(crate) fn etdrk4_step<const M: usize>(
+    c: &[Coef; M],
+    n: usize,
+    y: &[f64; M],
+    n1: &[f64; M],
+    mut nonlinear: impl FnMut(Stage, &[f64; M], &mut [f64; M]),
+) -> [f64; M] {
+    let mut a = [0.0; M];
+    let mut b = [0.0; M];
+    let mut cc = [0.0; M];
+    let mut na = [0.0; M];
+    let mut nb = [0.0; M];
+    let mut nc = [0.0; M];
+    for i in 0..n {
+        a[i] = c[i].e2 * y[i] + c[i].p2 * n1[i];
+    }
+    nonlinear(Stage::Half, &a, &mut na);
+    for i in 0..n {
+        b[i] = c[i].e2 * y[i] + c[i].p2 * na[i];
+    }
+    nonlinear(Stage::Half, &b, &mut nb);
+    for i in 0..n {
+        cc[i] = c[i].e2 * a[i] + c[i].p2 * (2.0 * nb[i] - n1[i]);
+    }
+    nonlinear(Stage::Full, &cc, &mut nc);
+    let mut out = [0.0; M];
+    for i in 0..n {
+        out[i] =
+            c[i].e * y[i] + c[i].f1 * n1[i] + 2.0 * c[i].f2 * (na[i] + nb[i]) + c[i].f3 * nc[i];
+    }
+    out
 }
 
 /// Simulate the system from the initial disturbance of `opt` (aero states settled at the

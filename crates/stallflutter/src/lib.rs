@@ -23,6 +23,7 @@
 
 pub mod aero;
 pub mod case;
+pub mod driver;
 pub mod error;
 pub mod integrate;
 pub mod response;
@@ -327,6 +328,32 @@ impl Model {
             self.section.chord,
             self.section.x_ea,
         )
+    }
+
+    /// The aerodynamic model of [`Model::aero_kind`] prepared for airspeed `speed` (m/s), with
+    /// the case's chord, speed of sound and elastic axis (for models without structure, e.g.
+    /// [`driver::run_pitching`]).
+    pub fn aero(&self, speed: f64) -> Result<AnyAero> {
+        self.check_speed(speed)?;
+        Ok(self.aero_at(speed))
+    }
+
+    /// Pitching-motion driver (aerodynamic model alone, no structure) at Mach `mach`: airspeed
+    /// `U = M a` with the case's speed of sound `a`, chord from `[structure]`.
+    pub fn pitching(
+        &self,
+        mach: f64,
+        motion: &driver::PitchingMotion,
+        opt: &driver::DriverOptions,
+    ) -> Result<driver::PitchingCycle> {
+        if !(mach.is_finite() && mach > 0.0 && mach < 0.7) {
+            return Err(Error::invalid(
+                "mach",
+                format!("must be in (0, 0.7) (subsonic BL indicial model), got {mach}"),
+            ));
+        }
+        let aero = self.aero(mach * self.case.flow.speed_of_sound_m_s)?;
+        driver::run_pitching(&aero, self.section.chord, motion, opt)
     }
 
     fn aero_at(&self, speed: f64) -> AnyAero {

@@ -1,0 +1,353 @@
+//! `stallflutter pitching`: prescribed pitching motion, aerodynamic model alone, converged cycle,
+//! comparison with a measured frame (NASA TM-84245 CSV format).
+
+use crate::plots::{save, Line, Mark, Panel, Series};
+use crate::user;
+use anyhow::{Context, Result};
+use clap::Args;
+use serde_json::{json, Value};
+use stallflutter::driver::{
+    compare, CycleSample, DriverOptions, MeasuredFrame, PitchingCycle, PitchingMotion,
+};
+use stallflutter::{AeroKind, Case, Model};
+use std::path::{Path, PathBuf};
+
+/// The shipped NACA 0012, M = 0.3 case (default of `pitching`).
+pub const NACA0012_M03_TOML: &str = include_str!("../../../cases/naca0012-m03.toml");
+
+#[derive(Args)]
+pub struct PitchingArgs {
+    /// Case file (TOML); omitted = the shipped NACA 0012 M = 0.3 case (cases/naca0012-m03.toml).
+    /// Only the chord, the speed of sound and [aero] are used.
+    case: Option<PathBuf>,
+    /// Aerodynamic model (`bl`, `bl-attached`, ...); default: the case's.
+    #[arg(long, value_parser = crate::parse_aero)]
+    aero: Option<AeroKind>,
+    /// Mach number M (airspeed U = M a); default: the --compare file's `mach=`.
+    #[arg(long, allow_negative_numbers = true)]
+    mach: Option<f64>,
+    /// Reduced frequency k = omega b / U (b = semichord); default: the --compare file's.
+    #[arg(long, allow_negative_numbers = true)]
+    k: Option<f64>,
+    /// Mean incidence (deg); default: the --compare file's `alpha_mean_deg=`.
+    #[arg(long, allow_negative_numbers = true)]
+    mean: Option<f64>,
+    /// Amplitude (deg); default: the --compare file's `alpha_amplitude_deg=`.
+    #[arg(long, allow_negative_numbers = true)]
+    amplitude: Option<f64>,
+    /// Pitch axis, fraction of chord from the leading edge.
+    #[arg(long, default_value_t = 0.25, allow_negative_numbers = true)]
+    axis: f64,
+    /// Steps per cycle; default: automatic (0.01 semichords per step, at least 1000).
+    #[arg(long)]
+    steps_per_cycle: Option<usize>,
+    /// Largest number of cycles before giving up on convergence.
+    #[arg(long, default_value_t = 60)]
+    max_cycles: usize,
+    /// Measured frame (CSV: `# ...` header with the test conditions, then `series,x,y`).
+    #[arg(long)]
+    compare: Option<PathBuf>,
+    /// Write cycle.csv, summary.json and loops.svg/.png into this folder.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Print one JSON object on stdout instead of tables.
+    #[arg(long)]
+    json: bool,
+}
+
+fn pick(flag: Option<f64>, header: Option<f64>, name: &str, key: &str) -> Result<f64> {
+    let v = match (flag, header) {
+        (Some(f), Some(h)) => {
+            if (f - h).abs() > 1e-9 * h.abs().max(1.0) {
+                eprintln!("note: --{name} {f} overrides the frame's {key}={h}");
+            }
+            f
+        }
+        (Some(f), None) => f,
+        (None, Some(h)) => h,
+        (None, None) => {
+            return Err(user(format!(
+                "--{name} is required (or give --compare FILE with `{key}=` in its header)"
+            )))
+        }
+    };
+    if !v.is_finite() {
+        return Err(user(format!("--{name} must be a finite number, got {v}")));
+    }
+    Ok(v)
+}
+
+pub fn run(a: PitchingArgs) -> Result<()> {
+    let case = match &a.case {
+        None => Case::from_toml_str(NACA0012_M03_TOML)
+            .map_err(|e| anyhow::anyhow!("shipped case naca0012-m03: {e}"))?,
+        Some(p) => crate::load_case(Some(p))?,
+    };
+    let mut model = Model::new(&case)?;
+    if let Some(k) = a.aero {
+        model = model.with_aero(k);
+    }
+    let frame = match &a.compare {
+        None => None,
+        Some(p) => {
+            let text = std::fs::read_to_string(p)
+                .map_err(|e| user(format!("--compare: cannot read {}: {e}", p.display())))?;
+            Some(
+                MeasuredFrame::parse(&text)
+                    .map_err(|e| user(format!("--compare {}: {e}", p.display())))?,
+            )
+        }
+    };
+    let hc = frame.as_ref().map(|f| f.conditions).unwrap_or_default();
+    let mach = pick(a.mach, hc.mach, "mach", "mach")?;
+    let k = pick(a.k, hc.reduced_frequency, "k", "reduced_frequency")?;
+    let mean = pick(a.mean, hc.mean_deg, "mean", "alpha_mean_deg")?;
+    let amplitude = pick(
+        a.amplitude,
+        hc.amplitude_deg,
+        "amplitude",
+        "alpha_amplitude_deg",
+    )?;
+    if !(mach > 0.0 && mach < 0.7) {
+        return Err(user(format!("--mach must be in (0, 0.7), got {mach}")));
+    }
+    if !(k > 0.0 && k <= 2.0) {
+        return Err(user(format!("--k must be in (0, 2], got {k}")));
+    }
+    if amplitude < 0.0 {
+        return Err(user(format!(
+            "--amplitude must be >= 0 deg, got {amplitude}"
+        )));
+    }
+    if mean.abs() + amplitude >= 90.0 {
+        return Err(user(format!(
+            "|--mean| + --amplitude must stay below 90 deg, got {mean} and {amplitude}"
+        )));
+    }
+    if !(a.axis.is_finite() && (-1.0..=2.0).contains(&a.axis)) {
+        return Err(user(format!(
+            "--axis must be within [-1, 2], got {}",
+            a.axis
+        )));
+    }
+    if let Some(n) = a.steps_per_cycle {
+        if !(16..=10_000_000).contains(&n) {
+            return Err(user(format!(
+                "--steps-per-cycle must be in [16, 1e7], got {n}"
+            )));
+        }
+    }
+    if !(3..=10_000).contains(&a.max_cycles) {
+        return Err(user(format!(
+            "--max-cycles must be in [3, 10000], got {}",
+            a.max_cycles
+        )));
+    }
+    let motion = PitchingMotion {
+        mean_deg: mean,
+        amplitude_deg: amplitude,
+        reduced_frequency: k,
+        axis: a.axis,
+    };
+    let opt = DriverOptions {
+        steps_per_cycle: a.steps_per_cycle,
+        max_cycles: a.max_cycles,
+        ..DriverOptions::default()
+    };
+    let t0 = std::time::Instant::now();
+    let cycle = model.pitching(mach, &motion, &opt)?;
+    let elapsed = t0.elapsed().as_secs_f64();
+    if !cycle.converged {
+        eprintln!(
+            "warning: the cycle did not converge in {} cycles (last two differ by {:.3e} > {:.1e}); \
+             the last cycle is reported",
+            cycle.cycles, cycle.cycle_difference, opt.tolerance
+        );
+    }
+    let cmp = frame.as_ref().map(|f| compare(&cycle, f));
+    let s = &cycle.summary;
+    let mut summary = json!({
+        "cl_max": s.cl_max,
+        "cl_min": s.cl_min,
+        "cm_min": s.cm_min,
+        "cycles": cycle.cycles,
+        "converged": cycle.converged,
+        "cycle_difference": cycle.cycle_difference,
+        "steps_per_cycle": cycle.steps_per_cycle,
+        "aero": model.aero_kind().as_str(),
+        "mach": mach,
+        "reduced_frequency": k,
+        "mean_deg": mean,
+        "amplitude_deg": amplitude,
+        "axis": a.axis,
+        "speed_m_s": cycle.speed_m_s,
+        "chord_m": cycle.chord_m,
+        "frequency_hz": cycle.omega_rad_s / (2.0 * std::f64::consts::PI),
+        "summary": serde_json::to_value(s)?,
+    });
+    if let Some(c) = &cmp {
+        summary["comparison"] = serde_json::to_value(c)?;
+    }
+    if let Some(dir) = &a.out {
+        write_outputs(dir, &cycle, frame.as_ref(), &summary, &model)?;
+    }
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&summary)?);
+        return Ok(());
+    }
+    println!(
+        "Pitching: M = {mach} (U = {:.3} m/s), k = {k}, alpha = {mean} + {amplitude} sin(phase) deg \
+         about x/c = {}, {} aerodynamics",
+        cycle.speed_m_s,
+        a.axis,
+        model.aero_kind().as_str()
+    );
+    println!(
+        "  {} steps per cycle, {} cycles, last two differ by {:.2e} ({}), {:.3} s",
+        cycle.steps_per_cycle,
+        cycle.cycles,
+        cycle.cycle_difference,
+        if cycle.converged {
+            "converged"
+        } else {
+            "NOT converged"
+        },
+        elapsed
+    );
+    println!(
+        "  Cl   [{:.4}, {:.4}]  mean {:.4}\n  Cm   [{:.4}, {:.4}]  mean {:.4} (quarter chord)\n  Cd   max {:.4}  mean {:.4}\n  Cn   max {:.4}\n  pitch damping {:.4}",
+        s.cl_min, s.cl_max, s.cl_mean, s.cm_min, s.cm_max, s.cm_mean, s.cd_max, s.cd_mean, s.cn_max,
+        s.pitch_damping
+    );
+    if let Some(c) = &cmp {
+        let f = |v: Option<f64>| v.map(|x| format!("{x:.4}")).unwrap_or_else(|| "-".into());
+        println!(
+            "  vs measured: Cl_max {:.4} (measured {}), Cm_min {:.4} (measured {})",
+            c.cl_max_model,
+            f(c.cl_max_measured),
+            c.cm_min_model,
+            f(c.cm_min_measured)
+        );
+        println!(
+            "  RMS error at equal phase: Cl {}  Cm {}  Cd {}  (against the phase series: Cl {}  Cm {})",
+            f(c.cl_rms_error),
+            f(c.cm_rms_error),
+            f(c.cd_rms_error),
+            f(c.cl_rms_error_phase_series),
+            f(c.cm_rms_error_phase_series)
+        );
+    }
+    if let Some(dir) = &a.out {
+        println!(
+            "  wrote {}/cycle.csv, summary.json, loops.svg, loops.png",
+            dir.display()
+        );
+    }
+    Ok(())
+}
+
+fn write_outputs(
+    dir: &Path,
+    cycle: &PitchingCycle,
+    frame: Option<&MeasuredFrame>,
+    summary: &Value,
+    model: &Model,
+) -> Result<()> {
+    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    let path = dir.join("cycle.csv");
+    let mut w =
+        csv::Writer::from_path(&path).with_context(|| format!("writing {}", path.display()))?;
+    w.write_record([
+        "phase_deg",
+        "t_s",
+        "pitch_deg",
+        "alpha_deg",
+        "q",
+        "cn",
+        "ct",
+        "cl",
+        "cd",
+        "cm",
+        "cm_axis",
+        "cn_prime",
+        "f_a",
+        "flow_phase",
+    ])?;
+    for s in &cycle.samples {
+        let row = [
+            s.phase_deg,
+            s.t_s,
+            s.pitch_deg,
+            s.alpha_deg,
+            s.q,
+            s.cn,
+            s.ct,
+            s.cl,
+            s.cd,
+            s.cm,
+            s.cm_axis,
+            s.cn_prime,
+            s.f_a,
+        ];
+        let mut rec: Vec<String> = row.iter().map(|v| format!("{v:.10e}")).collect();
+        rec.push(
+            match s.flow_phase.code() {
+                0 => "attached",
+                1 => "vortex-shedding",
+                _ => "reattachment",
+            }
+            .to_string(),
+        );
+        w.write_record(&rec)?;
+    }
+    w.flush()?;
+    let sp = dir.join("summary.json");
+    std::fs::write(&sp, serde_json::to_string_pretty(summary)? + "\n")
+        .with_context(|| format!("writing {}", sp.display()))?;
+
+    let m = &cycle.motion;
+    let title = format!(
+        "M = {:.3}, k = {:.3}, alpha = {:.1} + {:.1} sin",
+        cycle.speed_m_s / model.case().flow.speed_of_sound_m_s,
+        m.reduced_frequency,
+        m.mean_deg,
+        m.amplitude_deg
+    );
+    let model_name = format!("model ({})", model.aero_kind().as_str());
+    let xy = |f: fn(&CycleSample) -> f64| -> Vec<(f64, f64)> {
+        cycle.samples.iter().map(|s| (s.pitch_deg, f(s))).collect()
+    };
+    let mut panels = Vec::new();
+    type Get = fn(&CycleSample) -> f64;
+    let rows: [(&str, &str, Get); 4] = [
+        ("Cl", "cl_vs_alpha_deg", |s| s.cl),
+        ("Cn", "", |s| s.cn),
+        ("Cm (quarter chord)", "cm_vs_alpha_deg", |s| s.cm),
+        ("Cd", "cd_vs_alpha_deg", |s| s.cd),
+    ];
+    for (label, name, f) in rows {
+        let mut series = vec![Series::new(
+            model_name.clone(),
+            xy(f),
+            Line::Solid,
+            Mark::None,
+            1,
+        )];
+        if let Some(p) = frame.and_then(|fr| fr.get(name)) {
+            series.push(Series::new(
+                "measured (TM-84245)",
+                p.to_vec(),
+                Line::None,
+                Mark::Circle,
+                0,
+            ));
+        }
+        panels.push(Panel {
+            title: format!("{label}: {title}"),
+            xlabel: "incidence (deg)".into(),
+            ylabel: label.into(),
+            series,
+        });
+    }
+    save(&dir.join("loops"), &panels, 2)
+}

@@ -1,0 +1,893 @@
+//! Prescribed-motion driver: the airfoil pitching sinusoidally in a uniform flow, aerodynamic
+//! model alone (no structure), run to a converged periodic cycle; and the comparison of that
+//! cycle with measured loops (NASA TM-84245, McAlister et al. 1982, in the CSV format of
+//! `shared/data/mcalister1982/`).
+//!
+//! # Motion
+//!
+//! Pitch angle `theta(t) = theta_0 + theta_1 sin(phi)`, `phi = omega t - pi/2` (phase in
+//! degrees in the outputs, `-90` = minimum incidence, as in the measured frames), about an axis
+//! at `x_p` (fraction of chord from the leading edge), with reduced frequency
+//! `k = omega b / U` (`b = c/2`). Time is in seconds; one cycle is `T = 2 pi / omega`, i.e.
+//! `2 pi / k` semichords travelled.
+//!
+//! # Inputs of the aerodynamic model
+//!
+//! The Beddoes–Leishman inputs are the angle of attack and the dimensionless pitch rate
+//! `q = theta' c / U` at the model's reference point, the quarter chord (its circulatory input
+//! `alpha + q/2` is the downwash angle at the three-quarter chord). Rotation about `x_p` gives
+//! the quarter chord a plunge-like downward velocity `h'_qc = (0.25 - x_p) c theta'`, so, as for
+//! plunge in Eq. 2,
+//!
+//! ```text
+//! alpha  = theta + atan(r),  r = (0.25 - x_p) c theta' / U
+//! q      = theta' c / U
+//! alpha' = theta' + (0.25 - x_p) (c / U) theta'' / (1 + r^2)
+//! ```
+//!
+//! all exact from the prescribed motion (no differencing). The three-quarter-chord downwash is
+//! then `theta + (0.75 - x_p) q` to first order, as it must be. For `x_p = 0.25`, `alpha = theta`
+//! exactly (pure pitch; tested).
+//!
+//! # Outputs and sign conventions
+//!
+//! `Cn` (normal force, positive towards the suction side at positive incidence), `Ct`
+//! (chordwise force, positive towards the leading edge), `Cm` about the quarter chord (nose up
+//! positive) — all as returned by the model ([`AeroModel::loads`]); `Cl` is the model's lift
+//! (`Cn cos(alpha) + Ct sin(alpha)` for BL with the standard A6 reading), and the pressure-drag
+//! estimate is `Cd = Cn sin(alpha) - Ct cos(alpha)` (positive downstream). Both project on the
+//! direction of the relative flow at the quarter chord, `alpha`, which equals the free-stream
+//! direction for pitch about the quarter chord; for other axes they differ by `atan(r)`. The
+//! moment about the pitch axis is `Cm_axis = Cm + Cn (x_p - 0.25)`.
+//!
+//! # Integration
+//!
+//! ETDRK4 on `x' = L x + N(t, x)` with the model's stiff diagonal `L` treated exactly, using the
+//! coefficient machinery of [`crate::integrate`] (stages at `t + h/2` and `t + h` see the motion at
+//! those times). The discrete mode is frozen over a step (continuous counters advanced within
+//! it by [`AeroModel::advance`]) and updated at the step end by [`AeroModel::update_mode`] from the
+//! mode at the step start and `dt` (which advances `tau_v` itself), exactly as in
+//! [`crate::integrate::simulate`]. The run starts from the model's steady state at the minimum
+//! incidence and stops when two consecutive cycles agree (see [`DriverOptions`]).
+
+use crate::aero::{AeroInput, AeroModel, Branch, FlowPhase, MAX_AERO_STATES};
+use crate::error::check_finite;
+use crate::integrate::{etdrk4_step, Coef, Stage};
+use crate::{Error, Result};
+use serde::Serialize;
+use std::collections::BTreeMap;
+use std::f64::consts::PI;
+
+/// A sinusoidal pitching motion `theta = mean + amplitude sin(phi)` about an axis.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PitchingMotion {
+    /// Mean incidence `theta_0` (deg).
+    pub mean_deg: f64,
+    /// Amplitude `theta_1` (deg), >= 0.
+    pub amplitude_deg: f64,
+    /// Reduced frequency `k = omega b / U` (`b` the semichord), > 0.
+    pub reduced_frequency: f64,
+    /// Pitch axis `x_p`, fraction of chord from the leading edge (0.25 = quarter chord).
+    pub axis: f64,
+}
+
+impl PitchingMotion {
+    /// Check the motion; errors name `motion.<field>`.
+    pub fn validate(&self) -> Result<()> {
+        check_finite("motion.mean_deg", self.mean_deg)?;
+        check_finite("motion.amplitude_deg", self.amplitude_deg)?;
+        check_finite("motion.reduced_frequency", self.reduced_frequency)?;
+        check_finite("motion.axis", self.axis)?;
+        if self.amplitude_deg < 0.0 {
+            return Err(Error::invalid("motion.amplitude_deg", "must be >= 0"));
+        }
+        if self.mean_deg.abs() + self.amplitude_deg >= 90.0 {
+            return Err(Error::invalid(
+                "motion.amplitude_deg",
+                "|mean| + amplitude must stay below 90 deg",
+            ));
+        }
+        if !(self.reduced_frequency > 0.0 && self.reduced_frequency <= 2.0) {
+            return Err(Error::invalid(
+                "motion.reduced_frequency",
+                format!("must be in (0, 2], got {}", self.reduced_frequency),
+            ));
+        }
+        if !(-1.0..=2.0).contains(&self.axis) {
+            return Err(Error::invalid(
+                "motion.axis",
+                format!(
+                    "must be within [-1, 2] chords of the leading edge, got {}",
+                    self.axis
+                ),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Settings of a driver run.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct DriverOptions {
+    /// Steps per cycle; `None` = automatic: `max(min_steps_per_cycle, ceil(2 pi / (k ds)))`
+    /// with `ds` = [`DriverOptions::step_semichords`].
+    pub steps_per_cycle: Option<usize>,
+    /// Target step in semichords travelled for the automatic choice (default 0.01; see
+    /// `docs/validation.md` for the step-convergence measurement).
+    pub step_semichords: f64,
+    /// Smallest automatic number of steps per cycle (default 1000).
+    pub min_steps_per_cycle: usize,
+    /// Cycles always run before testing convergence (>= 2; default 3).
+    pub min_cycles: usize,
+    /// Largest number of cycles (default 60).
+    pub max_cycles: usize,
+    /// Converged when `max |C_j - C_{j-1}|` over the cycle's samples of `Cn`, `Cm` and `Cl` is
+    /// below this (default 1e-6).
+    pub tolerance: f64,
+}
+
+impl Default for DriverOptions {
+    fn default() -> Self {
+        Self {
+            steps_per_cycle: None,
+            step_semichords: 0.01,
+            min_steps_per_cycle: 1000,
+            min_cycles: 3,
+            max_cycles: 60,
+            tolerance: 1e-6,
+        }
+    }
+}
+
+impl DriverOptions {
+    /// Steps per cycle for reduced frequency `k`.
+    pub fn steps_for(&self, k: f64) -> usize {
+        match self.steps_per_cycle {
+            Some(n) => n,
+            None => {
+                let n = (2.0 * PI / (k * self.step_semichords)).ceil();
+                (n.min(1e7) as usize).max(self.min_steps_per_cycle)
+            }
+        }
+    }
+
+    fn validate(&self) -> Result<()> {
+        if let Some(n) = self.steps_per_cycle {
+            if !(16..=10_000_000).contains(&n) {
+                return Err(Error::invalid(
+                    "driver.steps_per_cycle",
+                    format!("must be in [16, 1e7], got {n}"),
+                ));
+            }
+        }
+        crate::error::check_positive("driver.step_semichords", self.step_semichords)?;
+        crate::error::check_positive("driver.tolerance", self.tolerance)?;
+        if self.min_cycles < 2 {
+            return Err(Error::invalid("driver.min_cycles", "must be >= 2"));
+        }
+        if self.max_cycles < self.min_cycles || self.max_cycles > 10_000 {
+            return Err(Error::invalid(
+                "driver.max_cycles",
+                "must be >= min_cycles and <= 10000",
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// One sample of the cycle.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct CycleSample {
+    /// Phase `phi` (deg), from -90 (minimum incidence) to 270.
+    pub phase_deg: f64,
+    /// Time since the start of the cycle (s).
+    pub t_s: f64,
+    /// Pitch angle `theta` (deg).
+    pub pitch_deg: f64,
+    /// Angle of attack at the quarter chord, the model's input `alpha` (deg).
+    pub alpha_deg: f64,
+    /// Dimensionless pitch rate `q = theta' c / U`.
+    pub q: f64,
+    /// Normal-force coefficient.
+    pub cn: f64,
+    /// Chordwise-force coefficient (positive towards the leading edge).
+    pub ct: f64,
+    /// Lift coefficient.
+    pub cl: f64,
+    /// Pressure-drag estimate `Cn sin(alpha) - Ct cos(alpha)`.
+    pub cd: f64,
+    /// Pitching moment about the quarter chord (nose up positive).
+    pub cm: f64,
+    /// Pitching moment about the pitch axis, `Cm + Cn (x_p - 0.25)`.
+    pub cm_axis: f64,
+    /// Lagged normal force `Cn'` (model diagnostic).
+    pub cn_prime: f64,
+    /// Delayed separation point `f_a` (model diagnostic).
+    pub f_a: f64,
+    /// Flow phase of the model.
+    pub flow_phase: FlowPhase,
+}
+
+/// Extremes and means over the converged cycle.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct CycleSummary {
+    /// Largest Cl.
+    pub cl_max: f64,
+    /// Smallest Cl.
+    pub cl_min: f64,
+    /// Largest Cn.
+    pub cn_max: f64,
+    /// Smallest Cm (quarter chord): the moment stall peak.
+    pub cm_min: f64,
+    /// Largest Cm (quarter chord).
+    pub cm_max: f64,
+    /// Largest Cd.
+    pub cd_max: f64,
+    /// Cycle mean of Cl.
+    pub cl_mean: f64,
+    /// Cycle mean of Cd.
+    pub cd_mean: f64,
+    /// Cycle mean of Cm (quarter chord).
+    pub cm_mean: f64,
+    /// Aerodynamic damping of the pitch motion about the axis,
+    /// `-(1 / (pi theta_1^2)) * integral Cm_axis d(theta)` over the cycle (theta in rad),
+    /// positive = the flow takes energy from the motion; `NaN` for zero amplitude.
+    pub pitch_damping: f64,
+}
+
+/// A converged pitching cycle.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PitchingCycle {
+    /// The motion.
+    pub motion: PitchingMotion,
+    /// Airspeed U (m/s) of the model.
+    pub speed_m_s: f64,
+    /// Chord c (m).
+    pub chord_m: f64,
+    /// Circular frequency `omega = 2 k U / c` (rad/s).
+    pub omega_rad_s: f64,
+    /// Period (s).
+    pub period_s: f64,
+    /// Steps per cycle used.
+    pub steps_per_cycle: usize,
+    /// Cycles run (the last one is reported).
+    pub cycles: usize,
+    /// Whether the last two cycles agree within the tolerance.
+    pub converged: bool,
+    /// `max |C_j - C_{j-1}|` of Cn, Cm and Cl over the samples of the last two cycles.
+    pub cycle_difference: f64,
+    /// Extremes and means of the last cycle.
+    pub summary: CycleSummary,
+    /// The last cycle, `steps_per_cycle + 1` samples from phase -90 to 270 deg (closed loop).
+    pub samples: Vec<CycleSample>,
+}
+
+/// The prescribed motion prepared for one airspeed and chord.
+#[derive(Debug, Clone, Copy)]
+pub struct Kinematics {
+    theta0: f64,
+    theta1: f64,
+    omega: f64,
+    speed: f64,
+    chord: f64,
+    /// `0.25 - x_p`.
+    lever: f64,
+}
+
+impl Kinematics {
+    /// Prepare `motion` for airspeed `speed` (m/s) and chord `chord` (m).
+    pub fn new(motion: &PitchingMotion, speed: f64, chord: f64) -> Self {
+        Self {
+            theta0: motion.mean_deg.to_radians(),
+            theta1: motion.amplitude_deg.to_radians(),
+            omega: 2.0 * motion.reduced_frequency * speed / chord,
+            speed,
+            chord,
+            lever: 0.25 - motion.axis,
+        }
+    }
+
+    /// Circular frequency `omega` (rad/s).
+    pub fn omega(&self) -> f64 {
+        self.omega
+    }
+
+    /// Phase `phi = omega t - pi/2` (rad) at time `t` (s).
+    pub fn phase(&self, t: f64) -> f64 {
+        self.omega * t - 0.5 * PI
+    }
+
+    /// Pitch angle `theta` (rad) and the model's inputs at time `t` (s): see the module
+    /// documentation for the formulas.
+    pub fn at(&self, t: f64) -> (f64, AeroInput) {
+        let (s, c) = self.phase(t).sin_cos();
+        let th = self.theta0 + self.theta1 * s;
+        let thd = self.theta1 * self.omega * c;
+        let thdd = -self.theta1 * self.omega * self.omega * s;
+        let r = self.lever * self.chord * thd / self.speed;
+        let alpha = th + r.atan();
+        let alpha_dot = thd + self.lever * self.chord * thdd / self.speed / (1.0 + r * r);
+        (
+            th,
+            AeroInput {
+                alpha,
+                q: thd * self.chord / self.speed,
+                alpha_dot,
+            },
+        )
+    }
+}
+
+type AeroVec = [f64; MAX_AERO_STATES];
+
+struct Stepper<'a, A: AeroModel> {
+    aero: &'a A,
+    n: usize,
+    h: f64,
+    l: AeroVec,
+    coef: [Coef; MAX_AERO_STATES],
+}
+
+impl<'a, A: AeroModel> Stepper<'a, A> {
+    fn new(aero: &'a A, h: f64, mode: &A::Mode) -> Self {
+        let mut s = Self {
+            aero,
+            n: aero.n_states(),
+            h,
+            l: [0.0; MAX_AERO_STATES],
+            coef: [Coef::default(); MAX_AERO_STATES],
+        };
+        s.set_mode(mode, true);
+        s
+    }
+
+    fn set_mode(&mut self, mode: &A::Mode, all: bool) {
+        let mut l = [0.0; MAX_AERO_STATES];
+        self.aero.stiff_diagonal(mode, &mut l);
+        for i in 0..self.n {
+            if all || l[i] != self.l[i] {
+                self.coef[i] = Coef::new(l[i], self.h);
+            }
+        }
+        self.l = l;
+    }
+
+    #[inline]
+    fn nonlinear(&self, x: &AeroVec, input: &AeroInput, mode: &A::Mode, out: &mut AeroVec) {
+        self.aero
+            .derivatives(x, input, mode, Branch::AsWritten, out);
+        for i in 0..self.n {
+            out[i] -= self.l[i] * x[i];
+        }
+    }
+}
+
+/// Run the pitching motion with the aerodynamic model `aero` (prepared for its airspeed) on a
+/// section of chord `chord` (m) until the cycle converges or `opt.max_cycles` is reached.
+///
+/// Not converging is not an error: check [`PitchingCycle::converged`].
+pub fn run_pitching<A: AeroModel>(
+    aero: &A,
+    chord: f64,
+    motion: &PitchingMotion,
+    opt: &DriverOptions,
+) -> Result<PitchingCycle> {
+    motion.validate()?;
+    opt.validate()?;
+    crate::error::check_positive("structure.chord_m", chord)?;
+    let speed = aero.speed();
+    crate::error::check_positive("speed", speed)?;
+    let kin = Kinematics::new(motion, speed, chord);
+    let nsteps = opt.steps_for(motion.reduced_frequency);
+    let period = 2.0 * PI / kin.omega();
+    let h = period / nsteps as f64;
+    let n = aero.n_states();
+
+    let mut x: AeroVec = [0.0; MAX_AERO_STATES];
+    let (_, in0) = kin.at(0.0);
+    let mut mode = aero.steady(in0.alpha, &mut x);
+    let mut st = Stepper::new(aero, h, &mode);
+    let mut n1 = [0.0; MAX_AERO_STATES];
+    // Settle the mode at t = 0 with the true alpha' (the sign test needs it).
+    if aero.update_mode(&x, &in0, &mut mode, 0.0) {
+        st.set_mode(&mode, false);
+    }
+    st.nonlinear(&x, &in0, &mode, &mut n1);
+
+    // `t` is the global time (s) for the motion; `i` the index within the cycle.
+    let sample = |x: &AeroVec, mode: &A::Mode, i: usize, t: f64| -> CycleSample {
+        let (th, inp) = kin.at(t);
+        let ld = aero.loads(x, inp.alpha, inp.q, mode, Branch::AsWritten);
+        let d = aero.diagnostics(x, &inp, mode);
+        let (sa, ca) = inp.alpha.sin_cos();
+        CycleSample {
+            phase_deg: -90.0 + 360.0 * i as f64 / nsteps as f64,
+            t_s: i as f64 * h,
+            pitch_deg: th.to_degrees(),
+            alpha_deg: inp.alpha.to_degrees(),
+            q: inp.q,
+            cn: ld.cn,
+            ct: ld.ct,
+            cl: ld.cl,
+            cd: ld.cn * sa - ld.ct * ca,
+            cm: ld.cm,
+            cm_axis: ld.cm + ld.cn * (motion.axis - 0.25),
+            cn_prime: d.cn_prime,
+            f_a: d.f_a,
+            flow_phase: d.phase,
+        }
+    };
+
+    let mut prev: Vec<CycleSample> = Vec::new();
+    let mut cur: Vec<CycleSample> = Vec::with_capacity(nsteps + 1);
+    let mut cycles = 0;
+    let mut diff = f64::INFINITY;
+    let mut step_index: u64 = 0;
+    loop {
+        cur.clear();
+        cur.push(sample(&x, &mode, 0, step_index as f64 * h));
+        for i in 1..=nsteps {
+            // Times from the integer step index: every cycle samples the same phases exactly.
+            let t0 = step_index as f64 * h;
+            let t_half = t0 + 0.5 * h;
+            step_index += 1;
+            let t1 = step_index as f64 * h;
+            let (_, in_half) = kin.at(t_half);
+            let (_, in_full) = kin.at(t1);
+            let half = aero.advance(&mode, 0.5 * h);
+            let full = aero.advance(&mode, h);
+            let x_new = etdrk4_step(&st.coef, n, &x, &n1, |stage, xs, out| match stage {
+                Stage::Half => st.nonlinear(xs, &in_half, &half, out),
+                Stage::Full => st.nonlinear(xs, &in_full, &full, out),
+            });
+            if !x_new[..n].iter().all(|v| v.is_finite()) {
+                return Err(Error::Numerical(format!(
+                    "non-finite aerodynamic state in cycle {} at phase {:.2} deg",
+                    cycles + 1,
+                    kin.phase(t1).to_degrees()
+                )));
+            }
+            x = x_new;
+            for v in x[..n].iter_mut() {
+                if v.abs() < 1e-250 {
+                    *v = 0.0;
+                }
+            }
+            // Mode update from the step's start over dt = h (advances tau_v itself).
+            if aero.update_mode(&x, &in_full, &mut mode, h) {
+                st.set_mode(&mode, false);
+            }
+            st.nonlinear(&x, &in_full, &mode, &mut n1);
+            cur.push(sample(&x, &mode, i, t1));
+        }
+        cycles += 1;
+        if !prev.is_empty() {
+            diff = prev
+                .iter()
+                .zip(&cur)
+                .map(|(a, b)| {
+                    (a.cn - b.cn)
+                        .abs()
+                        .max((a.cm - b.cm).abs())
+                        .max((a.cl - b.cl).abs())
+                })
+                .fold(0.0, f64::max);
+        }
+        if (cycles >= opt.min_cycles && diff < opt.tolerance) || cycles >= opt.max_cycles {
+            break;
+        }
+        std::mem::swap(&mut prev, &mut cur);
+    }
+    let summary = summarize(&cur[..nsteps], motion);
+    Ok(PitchingCycle {
+        motion: *motion,
+        speed_m_s: speed,
+        chord_m: chord,
+        omega_rad_s: kin.omega(),
+        period_s: period,
+        steps_per_cycle: nsteps,
+        cycles,
+        converged: diff < opt.tolerance,
+        cycle_difference: diff,
+        summary,
+        samples: cur,
+    })
+}
+
+fn summarize(s: &[CycleSample], motion: &PitchingMotion) -> CycleSummary {
+    let max = |f: fn(&CycleSample) -> f64| s.iter().map(f).fold(f64::NEG_INFINITY, f64::max);
+    let min = |f: fn(&CycleSample) -> f64| s.iter().map(f).fold(f64::INFINITY, f64::min);
+    let mean = |f: fn(&CycleSample) -> f64| s.iter().map(f).sum::<f64>() / s.len() as f64;
+    // Energy integral: sum over the closed cycle of Cm_axis d(theta) (trapezoidal, periodic).
+    let m = s.len();
+    let mut work = 0.0;
+    for i in 0..m {
+        let a = &s[i];
+        let b = &s[(i + 1) % m];
+        work += 0.5 * (a.cm_axis + b.cm_axis) * (b.pitch_deg - a.pitch_deg).to_radians();
+    }
+    let th1 = motion.amplitude_deg.to_radians();
+    CycleSummary {
+        cl_max: max(|v| v.cl),
+        cl_min: min(|v| v.cl),
+        cn_max: max(|v| v.cn),
+        cm_min: min(|v| v.cm),
+        cm_max: max(|v| v.cm),
+        cd_max: max(|v| v.cd),
+        cl_mean: mean(|v| v.cl),
+        cd_mean: mean(|v| v.cd),
+        cm_mean: mean(|v| v.cm),
+        pitch_damping: if th1 > 0.0 {
+            -work / (PI * th1 * th1)
+        } else {
+            f64::NAN
+        },
+    }
+}
+
+/// Test conditions of a measured frame, from its comment header
+/// (`# mach=0.301 reduced_frequency=0.098 alpha_mean_deg=12.00 alpha_amplitude_deg=9.90`).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct FrameConditions {
+    /// Mach number.
+    pub mach: Option<f64>,
+    /// Reduced frequency `k = omega b / U`.
+    pub reduced_frequency: Option<f64>,
+    /// Mean incidence (deg).
+    pub mean_deg: Option<f64>,
+    /// Amplitude (deg).
+    pub amplitude_deg: Option<f64>,
+}
+
+/// A measured frame: named series of `(x, y)` points in file order.
+///
+/// Series used here: `cl_vs_alpha_deg`, `cm_vs_alpha_deg`, `cd_vs_alpha_deg` (loops, x = alpha
+/// in deg) and `cl_vs_phase_deg`, `cm_vs_phase_deg`, `cd_vs_phase_deg` (x = phase in deg, -90 =
+/// minimum incidence). Other series are kept but not used.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MeasuredFrame {
+    /// The comment lines (without `#`).
+    pub comments: Vec<String>,
+    /// Test conditions found in the comments.
+    pub conditions: FrameConditions,
+    /// Series by name.
+    pub series: BTreeMap<String, Vec<(f64, f64)>>,
+}
+
+impl MeasuredFrame {
+    /// Parse the CSV text: `#` comment lines, the header `series,x,y`, then rows
+    /// `name,x,y` with finite numbers. At least one of `cl_vs_alpha_deg`, `cm_vs_alpha_deg`
+    /// with 4 or more points is required. Errors name `compare` and the line.
+    pub fn parse(text: &str) -> Result<Self> {
+        let field = "compare";
+        let mut comments = Vec::new();
+        let mut conditions = FrameConditions::default();
+        let mut series: BTreeMap<String, Vec<(f64, f64)>> = BTreeMap::new();
+        let mut header = false;
+        for (ln, raw) in text.lines().enumerate() {
+            let line = raw.trim();
+            let lno = ln + 1;
+            if line.is_empty() {
+                continue;
+            }
+            if let Some(c) = line.strip_prefix('#') {
+                let c = c.trim();
+                for tok in c.split_whitespace() {
+                    if let Some((k, v)) = tok.split_once('=') {
+                        let slot = match k {
+                            "mach" => &mut conditions.mach,
+                            "reduced_frequency" => &mut conditions.reduced_frequency,
+                            "alpha_mean_deg" => &mut conditions.mean_deg,
+                            "alpha_amplitude_deg" => &mut conditions.amplitude_deg,
+                            _ => continue,
+                        };
+                        let val: f64 = v.parse().map_err(|_| {
+                            Error::invalid(field, format!("line {lno}: `{k}={v}` is not a number"))
+                        })?;
+                        if !val.is_finite() {
+                            return Err(Error::invalid(
+                                field,
+                                format!("line {lno}: `{k}` must be finite"),
+                            ));
+                        }
+                        *slot = Some(val);
+                    }
+                }
+                comments.push(c.to_string());
+                continue;
+            }
+            let cols: Vec<&str> = line.split(',').map(str::trim).collect();
+            if !header {
+                if cols != ["series", "x", "y"] {
+                    return Err(Error::invalid(
+                        field,
+                        format!("line {lno}: expected the header `series,x,y`, got `{line}`"),
+                    ));
+                }
+                header = true;
+                continue;
+            }
+            if cols.len() != 3 || cols[0].is_empty() {
+                return Err(Error::invalid(
+                    field,
+                    format!("line {lno}: expected `series,x,y`, got `{line}`"),
+                ));
+            }
+            let num = |s: &str, what: &str| -> Result<f64> {
+                match s.parse::<f64>() {
+                    Ok(v) if v.is_finite() => Ok(v),
+                    _ => Err(Error::invalid(
+                        field,
+                        format!("line {lno}: {what} `{s}` is not a finite number"),
+                    )),
+                }
+            };
+            let x = num(cols[1], "x")?;
+            let y = num(cols[2], "y")?;
+            series.entry(cols[0].to_string()).or_default().push((x, y));
+        }
+        if !header {
+            return Err(Error::invalid(
+                field,
+                "no header `series,x,y` (not a measured-frame CSV)",
+            ));
+        }
+        let usable = ["cl_vs_alpha_deg", "cm_vs_alpha_deg"]
+            .iter()
+            .any(|k| series.get(*k).is_some_and(|v| v.len() >= 4));
+        if !usable {
+            return Err(Error::invalid(
+                field,
+                "needs a `cl_vs_alpha_deg` or `cm_vs_alpha_deg` series with at least 4 points",
+            ));
+        }
+        if let Some(a) = conditions.amplitude_deg {
+            if a <= 0.0 {
+                return Err(Error::invalid(
+                    field,
+                    "alpha_amplitude_deg in the header must be > 0",
+                ));
+            }
+        }
+        Ok(Self {
+            comments,
+            conditions,
+            series,
+        })
+    }
+
+    /// A series by name.
+    pub fn get(&self, name: &str) -> Option<&[(f64, f64)]> {
+        self.series.get(name).map(|v| v.as_slice())
+    }
+}
+
+/// Map a measured `(alpha, C)` loop to `(phase, C)` for the motion
+/// `alpha = mean + amplitude sin(phase)`.
+///
+/// The points are taken in file order around the loop. The point of largest alpha and the
+/// point of smallest alpha split the loop (cyclically) into the upstroke, mapped to
+/// `phase = asin(s)` in [-90, 90] deg, and the downstroke, mapped to `180 - asin(s)` in
+/// [90, 270] deg, with `s = (alpha - mean)/amplitude` clamped to [-1, 1]. On each branch, equal
+/// alpha is equal phase for a sinusoid, so interpolating the result in phase is interpolating
+/// each branch at equal alpha. Returns the points sorted by phase.
+pub fn loop_to_phase(points: &[(f64, f64)], mean_deg: f64, amplitude_deg: f64) -> Vec<(f64, f64)> {
+    let m = points.len();
+    if m == 0 || amplitude_deg <= 0.0 {
+        return Vec::new();
+    }
+    let imax = (0..m)
+        .max_by(|&a, &b| points[a].0.total_cmp(&points[b].0))
+        .unwrap_or(0);
+    let imin = (0..m)
+        .min_by(|&a, &b| points[a].0.total_cmp(&points[b].0))
+        .unwrap_or(0);
+    let asin_deg = |a: f64| {
+        ((a - mean_deg) / amplitude_deg)
+            .clamp(-1.0, 1.0)
+            .asin()
+            .to_degrees()
+    };
+    let mut out = Vec::with_capacity(m);
+    for (i, &(a, c)) in points.iter().enumerate() {
+        // Steps from the minimum going forward (cyclically): upstroke until the maximum.
+        let from_min = (i + m - imin) % m;
+        let max_from_min = (imax + m - imin) % m;
+        let up = from_min <= max_from_min;
+        let ph = if up { asin_deg(a) } else { 180.0 - asin_deg(a) };
+        out.push((ph, c));
+    }
+    out.sort_by(|p, q| p.0.total_cmp(&q.0));
+    out
+}
+
+/// Linear interpolation of `(phase, value)` points (sorted by phase, deg) at `phase`,
+/// periodic with period 360 deg.
+pub fn interp_periodic(pts: &[(f64, f64)], phase: f64) -> f64 {
+    let m = pts.len();
+    if m == 0 {
+        return f64::NAN;
+    }
+    if m == 1 {
+        return pts[0].1;
+    }
+    let p0 = pts[0].0;
+    // Bring phase into [p0, p0 + 360).
+    let p = p0 + (phase - p0).rem_euclid(360.0);
+    let j = pts.partition_point(|q| q.0 <= p);
+    let (a, b) = if j == 0 || j == m {
+        // Between the last point and the first point + 360.
+        let a = pts[m - 1];
+        let b = (pts[0].0 + 360.0, pts[0].1);
+        (a, b)
+    } else {
+        (pts[j - 1], pts[j])
+    };
+    let span = b.0 - a.0;
+    if span <= 1e-12 {
+        return 0.5 * (a.1 + b.1);
+    }
+    let w = (p - a.0) / span;
+    a.1 + w * (b.1 - a.1)
+}
+
+/// Errors of a model cycle against a measured frame.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Comparison {
+    /// RMS of `Cl_model - Cl_measured` over the cycle at equal phase (uniform phase grid of the
+    /// model's samples), from the `cl_vs_alpha_deg` loop mapped to phase by [`loop_to_phase`].
+    pub cl_rms_error: Option<f64>,
+    /// As `cl_rms_error` for Cm (quarter chord) from `cm_vs_alpha_deg`.
+    pub cm_rms_error: Option<f64>,
+    /// As `cl_rms_error` for Cd from `cd_vs_alpha_deg`.
+    pub cd_rms_error: Option<f64>,
+    /// RMS of the Cl error against the `cl_vs_phase_deg` series (phase as digitized), if present.
+    pub cl_rms_error_phase_series: Option<f64>,
+    /// RMS of the Cm error against the `cm_vs_phase_deg` series, if present.
+    pub cm_rms_error_phase_series: Option<f64>,
+    /// Largest model Cl over the cycle.
+    pub cl_max_model: f64,
+    /// Largest measured Cl (`cl_vs_alpha_deg`).
+    pub cl_max_measured: Option<f64>,
+    /// Smallest model Cm (quarter chord).
+    pub cm_min_model: f64,
+    /// Smallest measured Cm (`cm_vs_alpha_deg`).
+    pub cm_min_measured: Option<f64>,
+}
+
+/// Compare the cycle with a measured frame at equal phase. The loops are mapped to phase with
+/// the cycle's own motion (mean and amplitude), so the run should use the frame's conditions.
+pub fn compare(cycle: &PitchingCycle, frame: &MeasuredFrame) -> Comparison {
+    let s = &cycle.samples[..cycle.samples.len().saturating_sub(1).max(1)];
+    let (mean, amp) = (cycle.motion.mean_deg, cycle.motion.amplitude_deg);
+    let rms = |pts: &[(f64, f64)], f: fn(&CycleSample) -> f64| -> Option<f64> {
+        if pts.len() < 4 {
+            return None;
+        }
+        let e2: f64 = s
+            .iter()
+            .map(|v| (f(v) - interp_periodic(pts, v.phase_deg)).powi(2))
+            .sum();
+        Some((e2 / s.len() as f64).sqrt())
+    };
+    let from_loop = |name: &str, f: fn(&CycleSample) -> f64| {
+        frame
+            .get(name)
+            .and_then(|p| rms(&loop_to_phase(p, mean, amp), f))
+    };
+    let from_phase = |name: &str, f: fn(&CycleSample) -> f64| {
+        frame.get(name).and_then(|p| {
+            let mut v = p.to_vec();
+            v.sort_by(|a, b| a.0.total_cmp(&b.0));
+            rms(&v, f)
+        })
+    };
+    let ext = |name: &str, max: bool| {
+        frame.get(name).filter(|p| !p.is_empty()).map(|p| {
+            let it = p.iter().map(|q| q.1);
+            if max {
+                it.fold(f64::NEG_INFINITY, f64::max)
+            } else {
+                it.fold(f64::INFINITY, f64::min)
+            }
+        })
+    };
+    Comparison {
+        cl_rms_error: from_loop("cl_vs_alpha_deg", |v| v.cl),
+        cm_rms_error: from_loop("cm_vs_alpha_deg", |v| v.cm),
+        cd_rms_error: from_loop("cd_vs_alpha_deg", |v| v.cd),
+        cl_rms_error_phase_series: from_phase("cl_vs_phase_deg", |v| v.cl),
+        cm_rms_error_phase_series: from_phase("cm_vs_phase_deg", |v| v.cm),
+        cl_max_model: cycle.summary.cl_max,
+        cl_max_measured: ext("cl_vs_alpha_deg", true),
+        cm_min_model: cycle.summary.cm_min,
+        cm_min_measured: ext("cm_vs_alpha_deg", false),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn axis_at_quarter_chord_is_pure_pitch_and_offset_follows_the_formulas() {
+        let m = PitchingMotion {
+            mean_deg: 10.0,
+            amplitude_deg: 5.0,
+            reduced_frequency: 0.1,
+            axis: 0.25,
+        };
+        let (u, c) = (100.0, 0.6);
+        let k = Kinematics::new(&m, u, c);
+        let w = 2.0 * 0.1 * u / c;
+        for j in 0..50 {
+            let t = j as f64 * 0.0037;
+            let (th, inp) = k.at(t);
+            let ph = w * t - 0.5 * PI;
+            let th_ref = (10.0 + 5.0 * ph.sin()).to_radians();
+            let thd = 5f64.to_radians() * w * ph.cos();
+            // Pure pitch: alpha = theta, q = theta' c / U, alpha' = theta' (to roundoff).
+            assert!((th - th_ref).abs() < 1e-14);
+            assert_eq!(inp.alpha, th);
+            assert!((inp.q - thd * c / u).abs() < 1e-14);
+            assert!((inp.alpha_dot - thd).abs() < 1e-12);
+        }
+        // Leading-edge axis: the quarter chord sees the plunge-like velocity 0.25 c theta'.
+        let k0 = Kinematics::new(&PitchingMotion { axis: 0.0, ..m }, u, c);
+        let (th, inp) = k0.at(0.01);
+        let ph = w * 0.01 - 0.5 * PI;
+        let thd = 5f64.to_radians() * w * ph.cos();
+        assert!((inp.alpha - th - (0.25 * c * thd / u).atan()).abs() < 1e-15);
+        // alpha' against a central difference of alpha (step 1e-6 s: error ~1e-9 rad/s).
+        let e = 1e-6;
+        let fd = (k0.at(0.01 + e).1.alpha - k0.at(0.01 - e).1.alpha) / (2.0 * e);
+        assert!((inp.alpha_dot - fd).abs() < 1e-6, "{} {fd}", inp.alpha_dot);
+    }
+
+    #[test]
+    fn loop_to_phase_inverts_a_sampled_sinusoidal_loop() {
+        // A synthetic loop C(phase) = cos(phase) sampled in file order from phase -90 (minimum
+        // alpha) around the cycle, rotated so the file starts mid-downstroke.
+        let (mean, amp) = (10.0, 8.0);
+        let mut pts: Vec<(f64, f64)> = (0..72)
+            .map(|i| {
+                let ph = (-90.0 + 5.0 * i as f64).to_radians();
+                (mean + amp * ph.sin(), ph.cos())
+            })
+            .collect();
+        pts.rotate_left(50);
+        let ph = loop_to_phase(&pts, mean, amp);
+        assert_eq!(ph.len(), 72);
+        for (i, p) in ph.iter().enumerate() {
+            let expect = -90.0 + 5.0 * i as f64;
+            assert!((p.0 - expect).abs() < 1e-9, "{i}: {} vs {expect}", p.0);
+            assert!((interp_periodic(&ph, expect) - expect.to_radians().cos()).abs() < 1e-12);
+        }
+        // Interpolation across the periodic seam (between 265 and 270 = -90 + 360).
+        let v = interp_periodic(&ph, 267.5);
+        let lin = 0.5 * (265f64.to_radians().cos() + 270f64.to_radians().cos());
+        assert!((v - lin).abs() < 1e-12);
+    }
+
+    #[test]
+    fn frame_parser_reads_conditions_and_rejects_bad_files() {
+        let good = "# a comment\n# mach=0.3 reduced_frequency=0.1 alpha_mean_deg=10 alpha_amplitude_deg=5\n\
+                    series,x,y\ncl_vs_alpha_deg,5,0.5\ncl_vs_alpha_deg,10,1.0\n\
+                    cl_vs_alpha_deg,15,1.4\ncl_vs_alpha_deg,10,0.9\n";
+        let f = MeasuredFrame::parse(good).unwrap();
+        assert_eq!(f.conditions.mach, Some(0.3));
+        assert_eq!(f.conditions.amplitude_deg, Some(5.0));
+        assert_eq!(f.get("cl_vs_alpha_deg").map(|s| s.len()), Some(4));
+        for (bad, needle) in [
+            ("x,y\n1,2\n", "header"),
+            ("series,x,y\ncl_vs_alpha_deg,1\n", "line 2"),
+            ("series,x,y\ncl_vs_alpha_deg,1,abc\n", "not a finite number"),
+            ("series,x,y\ncl_vs_alpha_deg,1,2\n", "at least 4 points"),
+            ("# mach=fast\nseries,x,y\n", "not a number"),
+            ("", "no header"),
+        ] {
+            let e = MeasuredFrame::parse(bad).unwrap_err().to_string();
+            assert!(e.contains("compare") && e.contains(needle), "{bad:?}: {e}");
+        }
+    }
+}
