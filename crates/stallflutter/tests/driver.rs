@@ -130,3 +130,42 @@ fn small_amplitude_attached_loop_follows_the_linear_frequency_response() {
         }
     }
 }
+
+#[test]
+fn a_cycle_compared_with_its_own_digitized_loop_has_small_errors() {
+    use stallflutter::driver::{compare, FrameConditions, MeasuredFrame};
+    // Deep-stall cycle "digitized" like the NASA frames: every 80th sample, in loop order,
+    // starting mid-downstroke, as (alpha, C) points and as (phase, C) points.
+    let c = run(AeroKind::Bl, 0.301, 0.098, 12.0, 9.9, 0.25);
+    let n = c.steps_per_cycle;
+    let idx: Vec<usize> = (0..n).step_by(80).map(|i| (i + n / 2) % n).collect();
+    let pick = |f: fn(&stallflutter::driver::CycleSample) -> (f64, f64)| -> Vec<(f64, f64)> {
+        idx.iter().map(|&i| f(&c.samples[i])).collect()
+    };
+    let mut series = std::collections::BTreeMap::new();
+    series.insert("cl_vs_alpha_deg".to_string(), pick(|s| (s.pitch_deg, s.cl)));
+    series.insert("cm_vs_alpha_deg".to_string(), pick(|s| (s.pitch_deg, s.cm)));
+    series.insert("cl_vs_phase_deg".to_string(), pick(|s| (s.phase_deg, s.cl)));
+    let frame = MeasuredFrame {
+        comments: vec![],
+        conditions: FrameConditions::default(),
+        series,
+    };
+    let r = compare(&c, &frame);
+    // What remains is linear interpolation between points 4.5 deg of phase apart across the
+    // sharp stall features: measured 0.0022 (Cl) and 0.0009 (Cm), tolerance 0.01. The loop
+    // mapping adds nothing for an exact sinusoid: it agrees with the phase series to 1.2e-6
+    // (tolerance 1e-4; asin near +-1 turns roundoff into ~1e-8 rad of phase).
+    let (cl, cm, clp) = (
+        r.cl_rms_error.unwrap(),
+        r.cm_rms_error.unwrap(),
+        r.cl_rms_error_phase_series.unwrap(),
+    );
+    assert!(cl < 0.01 && cm < 0.01, "{cl} {cm}");
+    assert!((cl - clp).abs() < 1e-4, "{cl} {clp}");
+    let max = idx
+        .iter()
+        .map(|&i| c.samples[i].cl)
+        .fold(f64::MIN, f64::max);
+    assert_eq!(r.cl_max_measured, Some(max));
+}
