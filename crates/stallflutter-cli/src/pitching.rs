@@ -325,9 +325,12 @@ fn write_outputs(
         ("Cm (quarter chord)", "cm_vs_alpha_deg", |s| s.cm),
         ("Cd", "cd_vs_alpha_deg", |s| s.cd),
     ];
-    for (label, name, f) in rows {
+    for (j, (label, name, f)) in rows.into_iter().enumerate() {
+        // Legend in the lift panel only (its upper left is empty; in the others it would hide
+        // measured points).
+        let named = |s: &str| if j == 0 { s.to_string() } else { String::new() };
         let mut series = vec![Series::new(
-            model_name.clone(),
+            named(&model_name),
             xy(f),
             Line::Solid,
             Mark::None,
@@ -335,7 +338,7 @@ fn write_outputs(
         )];
         if let Some(p) = frame.and_then(|fr| fr.get(name)) {
             series.push(Series::new(
-                "measured (TM-84245)",
+                named("measured (TM-84245)"),
                 p.to_vec(),
                 Line::None,
                 Mark::Circle,
