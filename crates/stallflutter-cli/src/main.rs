@@ -11,6 +11,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 mod measured_cmd;
+mod pitching;
 mod plots;
 mod reproduce;
 
@@ -50,6 +51,9 @@ enum Command {
         #[command(subcommand)]
         command: measured_cmd::IdentifyCommand,
     },
+    /// Prescribed pitching motion (aerodynamic model alone): converged cycle, loops, and the
+    /// comparison with a measured frame (NASA TM-84245 CSV).
+    Pitching(pitching::PitchingArgs),
     /// Case files.
     Case {
         #[command(subcommand)]
@@ -248,6 +252,7 @@ fn run(cli: Cli) -> Result<()> {
         Command::Reproduce(a) => reproduce_cmd(a),
         Command::Measured { command } => measured_cmd::measured(command),
         Command::Identify { command } => measured_cmd::identify(command),
+        Command::Pitching(a) => pitching::run(a),
         Command::Case { command } => match command {
             CaseCommand::Show => {
                 print!("{}", stallflutter::case::DOS_SANTOS_2017_TOML);
