@@ -14,8 +14,13 @@ use serde::{Deserialize, Serialize};
 pub const DOS_SANTOS_2017_TOML: &str = include_str!("../../../cases/dos-santos-2017.toml");
 
 /// A complete case: structure, flow, aerodynamics, conventions and run settings.
+///
+/// The structure is given either dimensionally (`[structure]`) or in the classic
+/// nondimensional form (`[section]`, [`SectionCase`]), never both; a `[section]` is converted
+/// to the equivalent [`StructureCase`] when the case is read, and [`Case::to_toml_string`]
+/// writes that dimensional form.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(try_from = "CaseFile")]
 pub struct Case {
     /// Short name.
     #[serde(default)]
@@ -23,8 +28,12 @@ pub struct Case {
     /// Free text (source, notes).
     #[serde(default)]
     pub description: String,
-    /// The typical section.
+    /// The typical section (dimensional; derived from [`Case::section`] if that was given).
     pub structure: StructureCase,
+    /// The nondimensional section the case was read from, if it was given that way
+    /// (informative: the model is built from [`Case::structure`]).
+    #[serde(skip_serializing)]
+    pub section: Option<SectionCase>,
     /// Free-stream properties.
     pub flow: FlowCase,
     /// Aerodynamic model and its parameters.
@@ -73,6 +82,174 @@ pub struct StructureCase {
     pub plunge_spring: SpringLaw,
 }
 
+/// The classic nondimensional typical section (Bisplinghoff, Ashley & Halfman 1955; Lee, Price
+/// & Wong 1999; Hodges & Pierce 2011), an alternative to [`StructureCase`] (`[section]` in a case
+/// file). The plunging mass equals the airfoil mass (`mu_e = 1`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SectionCase {
+    /// Chord c (m): sets the length scale (`b = c/2`).
+    pub chord_m: f64,
+    /// Uncoupled pitch natural frequency `w_alpha` (rad/s): sets the time scale.
+    pub omega_alpha_rad_s: f64,
+    /// Elastic axis aft of mid-chord `a_h` (semichords): `x_ea = (1 + a_h)/2`.
+    pub a_h: f64,
+    /// Static unbalance `x_alpha`: CG aft of the elastic axis (semichords).
+    pub x_alpha: f64,
+    /// Radius of gyration about the elastic axis `r_alpha` (semichords).
+    pub r_alpha: f64,
+    /// Mass ratio `mu = m / (pi rho b²)`.
+    pub mu: f64,
+    /// Frequency ratio `w_h / w_alpha` (uncoupled plunge over pitch).
+    pub frequency_ratio: f64,
+    /// Plunge viscous damping ratio `zeta_h`.
+    #[serde(default)]
+    pub zeta_h: f64,
+    /// Pitch viscous damping ratio `zeta_alpha`.
+    #[serde(default)]
+    pub zeta_alpha: f64,
+    /// Preset angle `theta_p` (deg).
+    #[serde(default)]
+    pub preset_deg: f64,
+    /// Pitch spring law `F(alpha)`, alpha in rad (e.g. `[1, 0, 3]` for `alpha + 3 alpha³`).
+    #[serde(default = "linear")]
+    pub pitch_spring: SpringLaw,
+    /// Plunge spring law `P(h/b)`.
+    #[serde(default = "linear")]
+    pub plunge_spring: SpringLaw,
+}
+
+impl SectionCase {
+    /// Check the values; errors name the field as `section.<key>`.
+    pub fn validate(&self) -> Result<()> {
+        check_positive("section.chord_m", self.chord_m)?;
+        check_positive("section.omega_alpha_rad_s", self.omega_alpha_rad_s)?;
+        check_finite("section.a_h", self.a_h)?;
+        check_finite("section.x_alpha", self.x_alpha)?;
+        check_positive("section.r_alpha", self.r_alpha)?;
+        check_positive("section.mu", self.mu)?;
+        check_positive("section.frequency_ratio", self.frequency_ratio)?;
+        for (f, v) in [
+            ("section.zeta_h", self.zeta_h),
+            ("section.zeta_alpha", self.zeta_alpha),
+        ] {
+            check_finite(f, v)?;
+            if v < 0.0 {
+                return Err(Error::invalid(f, format!("must be >= 0, got {v}")));
+            }
+        }
+        if self.r_alpha.powi(2) - self.x_alpha.powi(2) <= 0.0 {
+            return Err(Error::invalid(
+                "section.x_alpha",
+                format!(
+                    "the mass matrix [[1, x_alpha], [x_alpha, r_alpha^2]] is not positive \
+                     definite (r_alpha^2 - x_alpha^2 = {:.4} <= 0)",
+                    self.r_alpha.powi(2) - self.x_alpha.powi(2)
+                ),
+            ));
+        }
+        check_finite("section.preset_deg", self.preset_deg)?;
+        self.pitch_spring.validate("section.pitch_spring")?;
+        self.plunge_spring.validate("section.plunge_spring")?;
+        Ok(())
+    }
+
+    /// The equivalent dimensional structure for air density `density` (kg/m³), with the damping
+    /// matrix written in the units that the damping convention A3 `damping` expects, so that
+    /// Eq. 1 gets `d11 = 2 zeta_h w_h`, `d22 = 2 zeta_alpha r_alpha² w_alpha` (1/s).
+    pub fn to_structure(&self, density: f64, damping: DampingScaling) -> Result<StructureCase> {
+        self.validate()?;
+        check_positive("flow.density_kg_m3", density)?;
+        let b = 0.5 * self.chord_m;
+        let m = self.mu * std::f64::consts::PI * density * b * b;
+        let wh = self.frequency_ratio * self.omega_alpha_rad_s;
+        let d = [
+            [2.0 * self.zeta_h * wh, 0.0],
+            [
+                0.0,
+                2.0 * self.zeta_alpha * self.r_alpha.powi(2) * self.omega_alpha_rad_s,
+            ],
+        ];
+        let printed = match damping {
+            DampingScaling::AsPrinted => d,
+            DampingScaling::PerAirfoilMass | DampingScaling::PerTotalMass => {
+                d.map(|r| r.map(|v| v * m))
+            }
+            DampingScaling::DimensionalSi => [
+                [d[0][0] * m, d[0][1] * m * b],
+                [d[1][0] * m * b, d[1][1] * m * b * b],
+            ],
+        };
+        Ok(StructureCase {
+            chord_m: self.chord_m,
+            airfoil_mass_kg: m,
+            total_mass_kg: m,
+            plunge_frequency_rad_s: wh,
+            pitch_frequency_rad_s: self.omega_alpha_rad_s,
+            cg_offset: self.x_alpha,
+            elastic_axis: 0.5 * (1.0 + self.a_h),
+            radius_of_gyration: self.r_alpha,
+            damping: printed,
+            preset_deg: self.preset_deg,
+            pitch_spring: self.pitch_spring.clone(),
+            plunge_spring: self.plunge_spring.clone(),
+        })
+    }
+}
+
+/// The case file as written: `[structure]` or `[section]`.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CaseFile {
+    #[serde(default)]
+    name: String,
+    #[serde(default)]
+    description: String,
+    structure: Option<StructureCase>,
+    section: Option<SectionCase>,
+    flow: FlowCase,
+    aero: AeroCase,
+    #[serde(default)]
+    conventions: Conventions,
+    #[serde(default)]
+    simulation: SimulationCase,
+    #[serde(default)]
+    flutter: FlutterCase,
+}
+
+impl TryFrom<CaseFile> for Case {
+    type Error = Error;
+    fn try_from(f: CaseFile) -> Result<Self> {
+        let structure = match (f.structure, &f.section) {
+            (Some(s), None) => s,
+            (None, Some(sec)) => sec.to_structure(f.flow.density_kg_m3, f.conventions.damping)?,
+            (Some(_), Some(_)) => {
+                return Err(Error::invalid(
+                    "section",
+                    "give either [structure] (dimensional) or [section] (nondimensional), not both",
+                ))
+            }
+            (None, None) => {
+                return Err(Error::invalid(
+                    "structure",
+                    "missing: give [structure] (dimensional) or [section] (nondimensional)",
+                ))
+            }
+        };
+        Ok(Case {
+            name: f.name,
+            description: f.description,
+            structure,
+            section: f.section,
+            flow: f.flow,
+            aero: f.aero,
+            conventions: f.conventions,
+            simulation: f.simulation,
+            flutter: f.flutter,
+        })
+    }
+}
+
 fn linear() -> SpringLaw {
     SpringLaw::Linear
 }
@@ -100,6 +277,12 @@ pub enum AeroKind {
     Bl,
     /// Beddoes–Leishman attached flow, first 8 states (linear aerodynamics).
     BlAttached,
+    /// Incompressible thin airfoil, Wagner's function (Jones's approximation, 2 states) plus
+    /// apparent mass ([`crate::aero::potential::Wagner`]).
+    Wagner,
+    /// Quasi-steady thin airfoil (`C(k) = 1`) plus apparent mass, no states
+    /// ([`crate::aero::potential::QuasiSteady`]).
+    QuasiSteady,
 }
 
 impl AeroKind {
@@ -108,6 +291,8 @@ impl AeroKind {
         match self {
             AeroKind::Bl => "bl",
             AeroKind::BlAttached => "bl-attached",
+            AeroKind::Wagner => "wagner",
+            AeroKind::QuasiSteady => "quasi-steady",
         }
     }
 }
@@ -118,9 +303,13 @@ impl std::str::FromStr for AeroKind {
         match s {
             "bl" => Ok(AeroKind::Bl),
             "bl-attached" => Ok(AeroKind::BlAttached),
+            "wagner" => Ok(AeroKind::Wagner),
+            "quasi-steady" => Ok(AeroKind::QuasiSteady),
             _ => Err(Error::invalid(
                 "aero.model",
-                format!("unknown model `{s}` (expected `bl` or `bl-attached`)"),
+                format!(
+                    "unknown model `{s}` (expected `bl`, `bl-attached`, `wagner` or `quasi-steady`)"
+                ),
             )),
         }
     }
@@ -132,7 +321,9 @@ impl std::str::FromStr for AeroKind {
 pub struct AeroCase {
     /// Model.
     pub model: AeroKind,
-    /// Beddoes–Leishman parameters (paper Table 2).
+    /// Beddoes–Leishman parameters (paper Table 2); default: the NACA 0012 set of Table 2
+    /// ([`BlParams::naca0012_dos_santos`]), used only by the `bl` models.
+    #[serde(default = "BlParams::naca0012_dos_santos")]
     pub beddoes_leishman: BlParams,
 }
 
@@ -523,5 +714,67 @@ mod tests {
         assert!(e.to_string().contains("positive definite"), "{e}");
         let e = Case::from_toml_str(&base.replace("chord_m = 0.25\n", "")).unwrap_err();
         assert!(e.to_string().contains("chord_m"), "{e}");
+    }
+
+    const NONDIM: &str = r#"
+[section]
+chord_m = 2.0
+omega_alpha_rad_s = 1.0
+a_h = -0.5
+x_alpha = 0.25
+r_alpha = 0.5
+mu = 100.0
+frequency_ratio = 0.2
+zeta_h = 0.01
+zeta_alpha = 0.02
+[flow]
+density_kg_m3 = 1.2
+[aero]
+model = "wagner"
+"#;
+
+    #[test]
+    fn nondimensional_section_converts_to_the_dimensional_form() {
+        let c = Case::from_toml_str(NONDIM).unwrap();
+        let s = &c.structure;
+        let m = 100.0 * std::f64::consts::PI * 1.2;
+        assert!((s.airfoil_mass_kg - m).abs() < 1e-12 * m);
+        assert_eq!(s.total_mass_kg, s.airfoil_mass_kg);
+        assert!((s.elastic_axis - 0.25).abs() < 1e-15);
+        assert!((s.plunge_frequency_rad_s - 0.2).abs() < 1e-15);
+        // Default A3 (per-airfoil-mass): printed d = Eq. 1 d times m_a.
+        assert!((s.damping[0][0] / m - 2.0 * 0.01 * 0.2).abs() < 1e-15);
+        assert!((s.damping[1][1] / m - 2.0 * 0.02 * 0.25).abs() < 1e-15);
+        assert_eq!(c.aero.model, AeroKind::Wagner);
+        assert!(c.section.is_some());
+        // The dimensional form written back describes the same case.
+        let again = Case::from_toml_str(&c.to_toml_string()).unwrap();
+        assert_eq!(again.structure, c.structure);
+    }
+
+    #[test]
+    fn nondimensional_section_errors_name_the_field() {
+        let e = Case::from_toml_str(&NONDIM.replace("mu = 100.0", "mu = -1")).unwrap_err();
+        assert!(e.to_string().contains("section.mu"), "{e}");
+        let e =
+            Case::from_toml_str(&NONDIM.replace("x_alpha = 0.25", "x_alpha = 0.6")).unwrap_err();
+        assert!(e.to_string().contains("positive"), "{e}");
+        let e =
+            Case::from_toml_str(&NONDIM.replace("zeta_h = 0.01", "zeta_h = -0.01")).unwrap_err();
+        assert!(e.to_string().contains("section.zeta_h"), "{e}");
+        let e =
+            Case::from_toml_str(&NONDIM.replace("mu = 100.0", "mu = 100.0\nmass = 1")).unwrap_err();
+        assert!(e.to_string().contains("mass"), "{e}");
+        let both = format!(
+            "{NONDIM}\n{}",
+            &DOS_SANTOS_2017_TOML[DOS_SANTOS_2017_TOML.find("[structure]").unwrap()
+                ..DOS_SANTOS_2017_TOML
+                    .find("[structure.pitch_spring]")
+                    .unwrap()]
+        );
+        let e = Case::from_toml_str(&both).unwrap_err();
+        assert!(e.to_string().contains("not both"), "{e}");
+        let none = NONDIM.replace("[section]", "[ignored]");
+        assert!(Case::from_toml_str(&none).is_err());
     }
 }

@@ -35,6 +35,7 @@ pub use case::{AeroKind, Case};
 pub use error::{Error, Result};
 
 use aero::beddoes_leishman::{BeddoesLeishman, BlOptions, BlVariant};
+use aero::potential::{QuasiSteady, Wagner};
 use aero::AnyAero;
 use case::{DampingScaling, LiftTangential, PlungeLength, PlungeStiffness};
 use integrate::{Initial, SimOptions, Simulation};
@@ -332,6 +333,18 @@ impl Model {
     fn aero_at(&self, speed: f64) -> AnyAero {
         match self.kind {
             AeroKind::Bl | AeroKind::BlAttached => AnyAero::Bl(self.bl_at(speed)),
+            AeroKind::Wagner => AnyAero::Wagner(Wagner::new(
+                speed,
+                self.section.chord,
+                self.section.x_ea,
+                self.plunge_length,
+            )),
+            AeroKind::QuasiSteady => AnyAero::QuasiSteady(QuasiSteady::new(
+                speed,
+                self.section.chord,
+                self.section.x_ea,
+                self.plunge_length,
+            )),
         }
     }
 

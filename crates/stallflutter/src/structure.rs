@@ -257,6 +257,42 @@ impl Section {
         [mi[0][0] * r0 + mi[0][1] * r1, mi[1][0] * r0 + mi[1][1] * r1]
     }
 
+    /// Structural accelerations `[hb'', tb'']` with an aerodynamic apparent mass: solves
+    /// `(M + 4U²/(mu pi c²) A) acc = rhs` of Eq. 1, where `cl` and `cm_ea` exclude the
+    /// acceleration terms and `[-Cl; 2 Cm_ea]` contains `-A acc` (`A` in s², see
+    /// [`crate::aero::AeroModel::added_mass`]). `y = [hb, tb, hb', tb']`.
+    pub fn accelerations_with_added_mass(
+        &self,
+        y: [f64; 4],
+        cl: f64,
+        cm_ea: f64,
+        speed: f64,
+        added: &[[f64; 2]; 2],
+    ) -> [f64; 2] {
+        let [hb, tb, hbd, tbd] = y;
+        let d = &self.damping;
+        let q = self.aero_factor(speed);
+        let r0 =
+            -d[0][0] * hbd - d[0][1] * tbd - self.k_plunge * self.plunge_law.value(hb) - q * cl;
+        let r1 = -d[1][0] * hbd - d[1][1] * tbd - self.k_pitch * self.pitch_law.value(tb)
+            + 2.0 * q * cm_ea;
+        let m = [
+            [
+                self.mass[0][0] + q * added[0][0],
+                self.mass[0][1] + q * added[0][1],
+            ],
+            [
+                self.mass[1][0] + q * added[1][0],
+                self.mass[1][1] + q * added[1][1],
+            ],
+        ];
+        let det = m[0][0] * m[1][1] - m[0][1] * m[1][0];
+        [
+            (m[1][1] * r0 - m[0][1] * r1) / det,
+            (m[0][0] * r1 - m[1][0] * r0) / det,
+        ]
+    }
+
     /// Mechanical energy of the section (per unit `m_a b^2`, 1/s²): kinetic plus spring energy.
     /// Conserved when damping and aerodynamics are off.
     pub fn energy(&self, hb: f64, tb: f64, hbd: f64, tbd: f64) -> f64 {

@@ -12,7 +12,13 @@
 //! | 4.. | aerodynamic states `x1..xN` | model-specific |
 //!
 //! Kinematics (Eq. 2–3): `alpha = tb + theta_p + atan(L hb' / U)` with `L` the plunge length
-//! scale of convention A1, and `q = tb' c / U`.
+//! scale of convention A1, and `q = tb' c / U`. Models that are linear potential flow
+//! ([`AeroModel::linear_kinematics`]: `wagner`, `quasi-steady`) get the linearised
+//! `alpha = tb + theta_p + L hb' / U`, the kinematics their theory is derived with.
+//!
+//! Apparent mass ([`AeroModel::added_mass`], `A`): the structural accelerations solve
+//! `(M + 4U²/(mu pi c²) A) [hb''; tb''] = rhs of Eq. 1 without the acceleration terms`, and the
+//! loads reported in [`Eval`] include the acceleration terms.
 
 use crate::aero::{AeroDiagnostics, AeroInput, AeroLoads, AeroModel, Branch};
 use crate::structure::Section;
@@ -57,7 +63,14 @@ impl<A: AeroModel> System<A> {
     /// Angle of attack (rad) and dimensionless pitch rate from the structural state, Eq. 2–3.
     #[inline]
     pub fn kinematics(&self, y: &[f64]) -> (f64, f64) {
-        let alpha = y[1] + self.preset + (self.plunge_length * y[2] / self.speed).atan();
+        let r = self.plunge_length * y[2] / self.speed;
+        let alpha = y[1]
+            + self.preset
+            + if self.aero.linear_kinematics() {
+                r
+            } else {
+                r.atan()
+            };
         let q = y[3] * self.section.chord / self.speed;
         (alpha, q)
     }
@@ -68,16 +81,38 @@ impl<A: AeroModel> System<A> {
     pub fn rhs(&self, y: &StateVec, mode: &A::Mode, branch: Branch, dy: &mut StateVec) -> Eval {
         let (alpha, q) = self.kinematics(y);
         let x = &y[N_STRUCT..];
-        let loads = self.aero.loads(x, alpha, q, mode, branch);
-        let acc =
+        let mut loads = self.aero.loads(x, alpha, q, mode, branch);
+        let am = self.aero.added_mass();
+        let acc = if am == [[0.0; 2]; 2] {
             self.section
-                .accelerations(y[0], y[1], y[2], y[3], loads.cl, loads.cm_ea, self.speed);
+                .accelerations(y[0], y[1], y[2], y[3], loads.cl, loads.cm_ea, self.speed)
+        } else {
+            let acc = self.section.accelerations_with_added_mass(
+                [y[0], y[1], y[2], y[3]],
+                loads.cl,
+                loads.cm_ea,
+                self.speed,
+                &am,
+            );
+            // Report the total loads: [-Cl; 2 Cm_ea] gains -A acc.
+            let dcl = am[0][0] * acc[0] + am[0][1] * acc[1];
+            let dcm = -0.5 * (am[1][0] * acc[0] + am[1][1] * acc[1]);
+            loads.cl += dcl;
+            loads.cn += dcl;
+            loads.cm_ea += dcm;
+            loads.cm += dcm - (self.section.x_ea - 0.25) * dcl;
+            acc
+        };
         dy[0] = y[2];
         dy[1] = y[3];
         dy[2] = acc[0];
         dy[3] = acc[1];
         let r = self.plunge_length * y[2] / self.speed;
-        let alpha_dot = y[3] + self.plunge_length * acc[0] / self.speed / (1.0 + r * r);
+        let alpha_dot = if self.aero.linear_kinematics() {
+            y[3] + self.plunge_length * acc[0] / self.speed
+        } else {
+            y[3] + self.plunge_length * acc[0] / self.speed / (1.0 + r * r)
+        };
         let input = AeroInput {
             alpha,
             q,

@@ -11,6 +11,8 @@
 //! which removes the stiffness of the non-circulatory states of Beddoes–Leishman.
 
 pub mod beddoes_leishman;
+pub mod potential;
+pub mod theodorsen;
 
 use serde::{Deserialize, Serialize};
 
@@ -150,14 +152,36 @@ pub trait AeroModel {
     /// Typical magnitude of each state for a unit angle of attack (used to scale
     /// finite-difference steps).
     fn state_scale(&self, i: usize) -> f64;
+
+    /// Apparent-mass (non-circulatory acceleration) matrix `A` (s²) in the section's
+    /// generalised coordinates: the aerodynamic right-hand side `[-Cl; 2 Cm_ea]` of Eq. 1
+    /// contains `-A [hb''; tb'']`, which [`AeroModel::loads`] leaves out (loads do not depend on
+    /// accelerations). The system moves it to the left-hand side: it integrates with the mass
+    /// matrix `M + 4U²/(mu pi c²) A` (see `docs/model.md`, §9). Zero by default (Beddoes–Leishman
+    /// carries its non-circulatory loads in lag states instead).
+    fn added_mass(&self) -> [[f64; 2]; 2] {
+        [[0.0; 2]; 2]
+    }
+
+    /// True if the model is linear potential flow and wants the linearised kinematics
+    /// `alpha = tb + theta_p + L hb'/U` (no `atan`), `alpha' = tb' + L hb''/U`.
+    fn linear_kinematics(&self) -> bool {
+        false
+    }
 }
 
 /// Any of the library's aerodynamic models, prepared for one airspeed (static dispatch by
 /// `match`; the cost is negligible next to one right-hand-side evaluation).
+// One system holds one model; boxing BL would add an indirection to the hot loop.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone)]
 pub enum AnyAero {
     /// Beddoes–Leishman (`bl` or `bl-attached`).
     Bl(beddoes_leishman::BeddoesLeishman),
+    /// Wagner's function in Jones's approximation with apparent mass (`wagner`).
+    Wagner(potential::Wagner),
+    /// Quasi-steady thin airfoil with apparent mass (`quasi-steady`).
+    QuasiSteady(potential::QuasiSteady),
 }
 
 /// Discrete mode of [`AnyAero`].
@@ -174,17 +198,31 @@ impl AnyAero {
     pub fn as_bl(&self) -> Option<&beddoes_leishman::BeddoesLeishman> {
         match self {
             AnyAero::Bl(m) => Some(m),
+            _ => None,
         }
     }
 }
 
-/// Dispatch a call on the model and its matching mode.
-macro_rules! dispatch_mode {
-    ($self:ident, $mode:ident, $m:ident, $md:ident => $body:expr, stateless => $other:expr) => {
+/// Dispatch a call on the model: `$bl` for Beddoes–Leishman with its mode (`$other` if the mode
+/// does not match), `$st` for the stateless models.
+macro_rules! dispatch {
+    ($self:ident, $mode:ident, |$m:ident, $md:ident| $bl:expr, |$s:ident| $st:expr, $other:expr) => {
         match ($self, $mode) {
-            (AnyAero::Bl($m), AnyMode::Bl($md)) => $body,
-            #[allow(unreachable_patterns)]
+            (AnyAero::Bl($m), AnyMode::Bl($md)) => $bl,
+            (AnyAero::Wagner($s), AnyMode::Stateless) => $st,
+            (AnyAero::QuasiSteady($s), AnyMode::Stateless) => $st,
             _ => $other,
+        }
+    };
+}
+
+/// Dispatch a mode-free call.
+macro_rules! each {
+    ($self:ident, |$m:ident| $body:expr) => {
+        match $self {
+            AnyAero::Bl($m) => $body,
+            AnyAero::Wagner($m) => $body,
+            AnyAero::QuasiSteady($m) => $body,
         }
     };
 }
@@ -193,30 +231,46 @@ impl AeroModel for AnyAero {
     type Mode = AnyMode;
 
     fn n_states(&self) -> usize {
-        match self {
-            AnyAero::Bl(m) => m.n_states(),
-        }
+        each!(self, |m| m.n_states())
     }
 
     fn speed(&self) -> f64 {
-        match self {
-            AnyAero::Bl(m) => m.speed(),
-        }
+        each!(self, |m| m.speed())
     }
 
     fn steady(&self, alpha: f64, x: &mut [f64]) -> AnyMode {
         match self {
             AnyAero::Bl(m) => AnyMode::Bl(m.steady(alpha, x)),
+            AnyAero::Wagner(m) => {
+                m.steady(alpha, x);
+                AnyMode::Stateless
+            }
+            AnyAero::QuasiSteady(m) => {
+                m.steady(alpha, x);
+                AnyMode::Stateless
+            }
         }
     }
 
     fn advance(&self, mode: &AnyMode, elapsed: f64) -> AnyMode {
-        dispatch_mode!(self, mode, m, md => AnyMode::Bl(m.advance(md, elapsed)), stateless => *mode)
+        dispatch!(
+            self,
+            mode,
+            |m, md| AnyMode::Bl(m.advance(md, elapsed)),
+            |_s| *mode,
+            *mode
+        )
     }
 
     #[inline]
     fn loads(&self, x: &[f64], alpha: f64, q: f64, mode: &AnyMode, branch: Branch) -> AeroLoads {
-        dispatch_mode!(self, mode, m, md => m.loads(x, alpha, q, md, branch), stateless => AeroLoads::default())
+        dispatch!(
+            self,
+            mode,
+            |m, md| m.loads(x, alpha, q, md, branch),
+            |s| s.loads(x, alpha, q, &(), branch),
+            AeroLoads::default()
+        )
     }
 
     #[inline]
@@ -228,39 +282,68 @@ impl AeroModel for AnyAero {
         branch: Branch,
         dx: &mut [f64],
     ) {
-        dispatch_mode!(self, mode, m, md => m.derivatives(x, input, md, branch, dx), stateless => ())
+        dispatch!(
+            self,
+            mode,
+            |m, md| m.derivatives(x, input, md, branch, dx),
+            |s| s.derivatives(x, input, &(), branch, dx),
+            ()
+        )
     }
 
     fn stiff_diagonal(&self, mode: &AnyMode, l: &mut [f64]) {
-        dispatch_mode!(self, mode, m, md => m.stiff_diagonal(md, l), stateless => ())
+        dispatch!(
+            self,
+            mode,
+            |m, md| m.stiff_diagonal(md, l),
+            |s| s.stiff_diagonal(&(), l),
+            ()
+        )
     }
 
     fn update_mode(&self, x: &[f64], input: &AeroInput, mode: &mut AnyMode, dt: f64) -> bool {
         match (self, mode) {
             (AnyAero::Bl(m), AnyMode::Bl(md)) => m.update_mode(x, input, md, dt),
-            #[allow(unreachable_patterns)]
             _ => false,
         }
     }
 
     fn diagnostics(&self, x: &[f64], input: &AeroInput, mode: &AnyMode) -> AeroDiagnostics {
-        dispatch_mode!(self, mode, m, md => m.diagnostics(x, input, md), stateless => AeroDiagnostics {
-            cn_prime: 0.0,
-            f_a: 1.0,
-            f_b: 1.0,
-            tau_v: 0.0,
-            alpha_e: input.alpha,
-            phase: FlowPhase::Attached,
-        })
+        dispatch!(
+            self,
+            mode,
+            |m, md| m.diagnostics(x, input, md),
+            |s| s.diagnostics(x, input, &()),
+            AeroDiagnostics {
+                cn_prime: 0.0,
+                f_a: 1.0,
+                f_b: 1.0,
+                tau_v: 0.0,
+                alpha_e: input.alpha,
+                phase: FlowPhase::Attached,
+            }
+        )
     }
 
     fn nonsmooth_at(&self, x: &[f64], alpha: f64, mode: &AnyMode) -> Vec<String> {
-        dispatch_mode!(self, mode, m, md => m.nonsmooth_at(x, alpha, md), stateless => Vec::new())
+        dispatch!(
+            self,
+            mode,
+            |m, md| m.nonsmooth_at(x, alpha, md),
+            |s| s.nonsmooth_at(x, alpha, &()),
+            Vec::new()
+        )
     }
 
     fn state_scale(&self, i: usize) -> f64 {
-        match self {
-            AnyAero::Bl(m) => m.state_scale(i),
-        }
+        each!(self, |m| m.state_scale(i))
+    }
+
+    fn added_mass(&self) -> [[f64; 2]; 2] {
+        each!(self, |m| m.added_mass())
+    }
+
+    fn linear_kinematics(&self) -> bool {
+        each!(self, |m| m.linear_kinematics())
     }
 }
