@@ -61,7 +61,8 @@ enum CaseCommand {
 struct Common {
     /// Case file (TOML); omitted = the embedded dos Santos et al. (2017) case.
     case: Option<PathBuf>,
-    /// Aerodynamic model: `bl` (12 states) or `bl-attached` (8 states, linear).
+    /// Aerodynamic model: `bl` (12 states), `bl-attached` (8 states, linear), `wagner`
+    /// (thin airfoil, Jones's Wagner function), `quasi-steady`, `theodorsen` (flutter only).
     #[arg(long, value_parser = parse_aero)]
     aero: Option<AeroKind>,
     /// Print one JSON object on stdout instead of tables.
@@ -120,12 +121,16 @@ struct StabilityArgs {
 }
 
 #[derive(Args)]
+#[command(group(clap::ArgGroup::new("airspeeds").required(true).args(["speeds", "reduced_velocities"])))]
 struct SweepArgs {
     #[command(flatten)]
     common: Common,
     /// Airspeeds A:B:STEP (m/s), inclusive.
     #[arg(long, value_parser = parse_range)]
-    speeds: (f64, f64, f64),
+    speeds: Option<(f64, f64, f64)>,
+    /// Reduced velocities A:B:STEP (U / (b w_t)), inclusive; instead of --speeds.
+    #[arg(long, value_parser = parse_range)]
+    reduced_velocities: Option<(f64, f64, f64)>,
     /// Preset angle(s) in degrees (repeatable); default: the case's preset.
     #[arg(long = "preset", allow_negative_numbers = true)]
     presets: Vec<f64>,
@@ -518,7 +523,14 @@ fn stability(a: StabilityArgs) -> Result<()> {
 
 fn sweep_cmd(a: SweepArgs) -> Result<()> {
     let model = model(&a.common)?;
-    let (lo, hi, step) = a.speeds;
+    let (lo, hi, step) = match (a.speeds, a.reduced_velocities) {
+        (Some(r), _) => r,
+        (None, Some((v0, v1, dv))) => {
+            let u = |v: f64| model.speed_from_reduced_velocity(v);
+            (u(v0), u(v1), u(dv))
+        }
+        (None, None) => return Err(user("give --speeds or --reduced-velocities")),
+    };
     let presets = if a.presets.is_empty() {
         vec![model.case().structure.preset_deg]
     } else {

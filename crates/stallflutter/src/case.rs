@@ -283,6 +283,9 @@ pub enum AeroKind {
     /// Quasi-steady thin airfoil (`C(k) = 1`) plus apparent mass, no states
     /// ([`crate::aero::potential::QuasiSteady`]).
     QuasiSteady,
+    /// Theodorsen's frequency-domain theory, for the flutter search only (p-k method,
+    /// [`crate::aero::theodorsen`]).
+    Theodorsen,
 }
 
 impl AeroKind {
@@ -293,6 +296,7 @@ impl AeroKind {
             AeroKind::BlAttached => "bl-attached",
             AeroKind::Wagner => "wagner",
             AeroKind::QuasiSteady => "quasi-steady",
+            AeroKind::Theodorsen => "theodorsen",
         }
     }
 }
@@ -305,10 +309,12 @@ impl std::str::FromStr for AeroKind {
             "bl-attached" => Ok(AeroKind::BlAttached),
             "wagner" => Ok(AeroKind::Wagner),
             "quasi-steady" => Ok(AeroKind::QuasiSteady),
+            "theodorsen" => Ok(AeroKind::Theodorsen),
             _ => Err(Error::invalid(
                 "aero.model",
                 format!(
-                    "unknown model `{s}` (expected `bl`, `bl-attached`, `wagner` or `quasi-steady`)"
+                    "unknown model `{s}` (expected `bl`, `bl-attached`, `wagner`, \
+                     `quasi-steady` or `theodorsen`)"
                 ),
             )),
         }

@@ -36,6 +36,7 @@ pub use error::{Error, Result};
 
 use aero::beddoes_leishman::{BeddoesLeishman, BlOptions, BlVariant};
 use aero::potential::{QuasiSteady, Wagner};
+use aero::theodorsen::{LiftDeficiency, PkSection};
 use aero::AnyAero;
 use case::{DampingScaling, LiftTangential, PlungeLength, PlungeStiffness};
 use integrate::{Initial, SimOptions, Simulation};
@@ -301,7 +302,10 @@ impl Model {
     }
 
     /// The aeroelastic system at airspeed `speed` (m/s) and preset `preset_deg` (deg).
+    ///
+    /// Fails for `theodorsen`, which is a frequency-domain model (flutter search only).
     pub fn system(&self, speed: f64, preset_deg: f64) -> Result<System<AnyAero>> {
+        let td = self.time_domain()?;
         self.check_speed(speed)?;
         if !(preset_deg.is_finite() && preset_deg.abs() < 90.0) {
             return Err(Error::invalid(
@@ -309,7 +313,21 @@ impl Model {
                 format!("preset must be within (-90, 90) deg, got {preset_deg}"),
             ));
         }
-        Ok(self.system_unchecked(speed, preset_deg))
+        Ok(self.system_with(td, speed, preset_deg))
+    }
+
+    fn time_domain(&self) -> Result<TimeDomain> {
+        match self.kind {
+            AeroKind::Bl | AeroKind::BlAttached => Ok(TimeDomain::Bl),
+            AeroKind::Wagner => Ok(TimeDomain::Wagner),
+            AeroKind::QuasiSteady => Ok(TimeDomain::QuasiSteady),
+            AeroKind::Theodorsen => Err(Error::invalid(
+                "aero.model",
+                "`theodorsen` is a frequency-domain model: it is available for the flutter \
+                 search only (p-k method); use `wagner` (its time-domain counterpart) to \
+                 simulate, sweep or compute eigenvalues",
+            )),
+        }
     }
 
     /// The Beddoes–Leishman model of this case (with the variant of [`Model::aero_kind`] if that
@@ -330,33 +348,45 @@ impl Model {
         )
     }
 
-    fn aero_at(&self, speed: f64) -> AnyAero {
-        match self.kind {
-            AeroKind::Bl | AeroKind::BlAttached => AnyAero::Bl(self.bl_at(speed)),
-            AeroKind::Wagner => AnyAero::Wagner(Wagner::new(
-                speed,
-                self.section.chord,
-                self.section.x_ea,
-                self.plunge_length,
-            )),
-            AeroKind::QuasiSteady => AnyAero::QuasiSteady(QuasiSteady::new(
-                speed,
-                self.section.chord,
-                self.section.x_ea,
-                self.plunge_length,
-            )),
+    fn aero_at(&self, td: TimeDomain, speed: f64) -> AnyAero {
+        let (c, x_ea, l) = (self.section.chord, self.section.x_ea, self.plunge_length);
+        match td {
+            TimeDomain::Bl => AnyAero::Bl(self.bl_at(speed)),
+            TimeDomain::Wagner => AnyAero::Wagner(Wagner::new(speed, c, x_ea, l)),
+            TimeDomain::QuasiSteady => AnyAero::QuasiSteady(QuasiSteady::new(speed, c, x_ea, l)),
         }
     }
 
-    fn system_unchecked(&self, speed: f64, preset_deg: f64) -> System<AnyAero> {
-        let aero = self.aero_at(speed);
+    fn system_with(&self, td: TimeDomain, speed: f64, preset_deg: f64) -> System<AnyAero> {
         System {
             section: self.section.clone(),
-            aero,
+            aero: self.aero_at(td, speed),
             speed,
             preset: preset_deg.to_radians(),
             plunge_length: self.plunge_length,
         }
+    }
+
+    /// The section linearised for the p-k method at airspeed `speed` (m/s) and preset
+    /// `preset_deg` (deg), with Theodorsen's `C(k)`: spring slopes at the static equilibrium
+    /// (found with the quasi-steady model, whose static loads are Theodorsen's, `C(0) = 1`).
+    pub fn pk_section(&self, speed: f64, preset_deg: f64) -> Result<PkSection> {
+        let s = &self.section;
+        let sys = self.system_with(TimeDomain::QuasiSteady, speed, preset_deg);
+        let eq = stability::equilibrium(&sys, None)?;
+        Ok(PkSection {
+            mass: s.mass,
+            damping: s.damping,
+            stiffness: [
+                [s.k_plunge * s.plunge_law.slope(eq.state[0]), 0.0],
+                [0.0, s.k_pitch * s.pitch_law.slope(eq.state[1])],
+            ],
+            mu: s.mu,
+            semichord: s.semichord(),
+            plunge_length: self.plunge_length,
+            a: 2.0 * s.x_ea - 1.0,
+            lift_deficiency: LiftDeficiency::Theodorsen,
+        })
     }
 
     /// Simulation options from the case's `[simulation]` table.
@@ -458,9 +488,21 @@ impl Model {
     /// Flutter speed at preset `preset_deg` (deg) with explicit search settings.
     pub fn flutter_with(&self, preset_deg: f64, opt: &FlutterOptions) -> Result<FlutterReport> {
         self.check_speed(opt.speed_max)?;
-        self.system(opt.speed_min, preset_deg)?;
-        let make = |u: f64| self.system_unchecked(u, preset_deg);
-        let outcome = stability::flutter_speed(&make, opt)?;
+        self.check_speed(opt.speed_min)?;
+        if !(preset_deg.is_finite() && preset_deg.abs() < 90.0) {
+            return Err(Error::invalid(
+                "preset",
+                format!("preset must be within (-90, 90) deg, got {preset_deg}"),
+            ));
+        }
+        let outcome = if self.kind == AeroKind::Theodorsen {
+            let make = |u: f64| self.pk_section(u, preset_deg);
+            aero::theodorsen::pk_flutter(&make, opt)?
+        } else {
+            let td = self.time_domain()?;
+            let make = |u: f64| self.system_with(td, u, preset_deg);
+            stability::flutter_speed(&make, opt)?
+        };
         Ok(FlutterReport {
             preset_deg,
             aero: self.kind.as_str(),
@@ -468,4 +510,12 @@ impl Model {
             b_omega_pitch_m_s: self.b_omega_pitch(),
         })
     }
+}
+
+/// The time-domain aerodynamic model families.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum TimeDomain {
+    Bl,
+    Wagner,
+    QuasiSteady,
 }

@@ -1,7 +1,7 @@
 //! External benchmarks of the potential-flow models (issue 4): Lee, Price & Wong (1999),
 //! Hodges & Pierce (2011), Theodorsen's function, Wagner's indicial lift.
 
-use stallflutter::{Case, Model};
+use stallflutter::{AeroKind, Case, Model};
 
 fn case(name: &str) -> Case {
     let path = format!("{}/../../cases/{name}.toml", env!("CARGO_MANIFEST_DIR"));
@@ -62,4 +62,113 @@ fn wagner_indicial_lift_is_jones_function() {
     }
     // RK4 with dt = 1e-3 s (0.06 semichords) is accurate to ~1e-10 here.
     assert!(worst < 1e-9, "max |Cl/2pi - phi(s)| = {worst:e}");
+}
+
+/// Theodorsen's function at k = 0.1, 0.5, 1.0 (tabulated values, ± 1e-5).
+#[test]
+fn theodorsen_function_values() {
+    use stallflutter::aero::theodorsen::theodorsen;
+    for (k, f, g) in [
+        (0.1, 0.831924, -0.172302),
+        (0.5, 0.597936, -0.150710),
+        (1.0, 0.539435, -0.100273),
+    ] {
+        let c = theodorsen(k);
+        eprintln!("C({k}) = {:.7} {:+.7} i", c.re, c.im);
+        assert!((c.re - f).abs() < 1e-5, "F({k}) = {}", c.re);
+        assert!((c.im - g).abs() < 1e-5, "G({k}) = {}", c.im);
+    }
+    // Limits: C -> 1 as k -> 0, C -> 1/2 as k -> infinity.
+    assert!((theodorsen(1e-9).re - 1.0).abs() < 1e-6);
+    assert!((theodorsen(200.0).re - 0.5).abs() < 1e-3);
+}
+
+/// Hodges & Pierce section: flutter U/(b w_theta) = 2.1839 at w/w_theta = 0.6490 with
+/// Theodorsen's theory (p-k), ± 0.2 %.
+#[test]
+fn hodges_pierce_theodorsen_flutter() {
+    let model = Model::new(&case("hodges-pierce-hp1")).unwrap();
+    let r = model.flutter(0.0).unwrap();
+    let v = r.reduced_velocity().expect("flutters");
+    let w = 2.0 * std::f64::consts::PI * r.frequency_hz().unwrap() / 1.0;
+    eprintln!("HP theodorsen: U* = {v:.6}, w/w_t = {w:.6}");
+    assert!(rel(v, 2.1839) < 2e-3, "U* = {v}");
+    assert!(rel(w, 0.6490) < 2e-3, "w/w_theta = {w}");
+}
+
+/// Hodges & Pierce section with the `wagner` model (eigenvalues): U/(b w_theta) = 2.1704 at
+/// w/w_theta = 0.6443, ± 0.2 %.
+#[test]
+fn hodges_pierce_wagner_flutter() {
+    let model = Model::new(&case("hodges-pierce-hp1"))
+        .unwrap()
+        .with_aero(AeroKind::Wagner);
+    let r = model.flutter(0.0).unwrap();
+    let v = r.reduced_velocity().expect("flutters");
+    let w = 2.0 * std::f64::consts::PI * r.frequency_hz().unwrap() / 1.0;
+    eprintln!("HP wagner: U* = {v:.6}, w/w_t = {w:.6}");
+    assert!(rel(v, 2.1704) < 2e-3, "U* = {v}");
+    assert!(rel(w, 0.6443) < 2e-3, "w/w_theta = {w}");
+}
+
+/// The `wagner` model is Theodorsen's theory with `C(k)` replaced by Jones's rational
+/// approximation `C_J(k)`. So (a) the p-k method with `C_J` must reproduce the wagner model's
+/// eigenvalue flutter point (to the solvers' tolerances, 1e-6 relative), and (b) the wagner and
+/// theodorsen flutter speeds differ by no more than the fit error of `C_J` at the flutter
+/// reduced frequency `k_F = w_F b / U_F` (about 0.3 here), `|C_J(k_F) - C(k_F)| / |C(k_F)|`
+/// (measured 2.0 %; the speed moves by 0.6 %). Over the whole range 0 < k <= 2 Jones's fit
+/// error stays below 2.5 % (measured maximum 2.34 % at k = 0.56).
+#[test]
+fn wagner_flutter_is_close_to_theodorsen_as_expected_from_jones() {
+    use stallflutter::aero::theodorsen::{jones_c, pk_flutter, theodorsen, LiftDeficiency};
+    let model = Model::new(&case("hodges-pierce-hp1")).unwrap();
+    let opt = model.flutter_options();
+    let ut = model.flutter(0.0).unwrap().speed_m_s().unwrap();
+    let wag = model
+        .clone()
+        .with_aero(AeroKind::Wagner)
+        .flutter(0.0)
+        .unwrap();
+    let uw = wag.speed_m_s().unwrap();
+    let make = |u: f64| {
+        let mut s = model.pk_section(u, 0.0)?;
+        s.lift_deficiency = LiftDeficiency::Jones;
+        Ok(s)
+    };
+    let pk_jones = pk_flutter(&make, &opt).unwrap();
+    let (uj, fj) = match pk_jones {
+        stallflutter::stability::Flutter::Flutter {
+            speed_m_s,
+            frequency_hz,
+            ..
+        } => (speed_m_s, frequency_hz),
+        o => panic!("{o:?}"),
+    };
+    eprintln!("U_T = {ut:.6}, U_W = {uw:.6}, p-k with C_J: {uj:.6}");
+    assert!(rel(uj, uw) < 1e-6, "p-k(C_J) {uj} vs wagner {uw}");
+    assert!(rel(fj, wag.frequency_hz().unwrap()) < 1e-6);
+    let worst = (1..=2000)
+        .map(|i| {
+            let k = i as f64 * 1e-3;
+            (jones_c(k) - theodorsen(k)).norm() / theodorsen(k).norm()
+        })
+        .fold(0.0, f64::max);
+    let t = model.flutter(0.0).unwrap();
+    let kf = 2.0 * std::f64::consts::PI * t.frequency_hz().unwrap() * 1.0 / ut;
+    let fit = (jones_c(kf) - theodorsen(kf)).norm() / theodorsen(kf).norm();
+    let argmax = (1..=2000)
+        .map(|i| i as f64 * 1e-3)
+        .max_by(|a, b| {
+            let e = |k: f64| (jones_c(k) - theodorsen(k)).norm() / theodorsen(k).norm();
+            e(*a).total_cmp(&e(*b))
+        })
+        .unwrap();
+    eprintln!(
+        "max |C_J - C|/|C| over 0 < k <= 2: {worst:.4} at k = {argmax}; at k_F = {kf:.4}: {fit:.4}; \
+         |U_W - U_T|/U_T = {:.4}",
+        rel(uw, ut)
+    );
+    assert!(worst < 0.025, "{worst}");
+    assert!(fit <= worst, "{fit}");
+    assert!(rel(uw, ut) < fit, "wagner {uw} vs theodorsen {ut}");
 }

@@ -125,6 +125,39 @@ pub fn theodorsen(k: f64) -> C64 {
     h1 / (h1 + C64::i() * h0)
 }
 
+/// R. T. Jones's rational approximation of Theodorsen's function, the frequency response of
+/// Jones's indicial function (the `wagner` model at `p = i k U / b`):
+/// `C_J(k) = 1/2 + 0.165 * 0.0455 / (i k + 0.0455) + 0.335 * 0.3 / (i k + 0.3)`.
+pub fn jones_c(k: f64) -> C64 {
+    let ik = C64::new(0.0, k);
+    let mut c = C64::new(0.5, 0.0);
+    for (a, b) in crate::aero::potential::JONES {
+        c += a * b / (ik + b);
+    }
+    c
+}
+
+/// Lift-deficiency function used by the p-k method.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum LiftDeficiency {
+    /// Theodorsen's exact `C(k)` ([`theodorsen`]).
+    #[default]
+    Theodorsen,
+    /// Jones's approximation `C_J(k)` ([`jones_c`]): p-k then reproduces the `wagner` model's
+    /// flutter point.
+    Jones,
+}
+
+impl LiftDeficiency {
+    /// Value at reduced frequency `k`.
+    pub fn at(self, k: f64) -> C64 {
+        match self {
+            LiftDeficiency::Theodorsen => theodorsen(k),
+            LiftDeficiency::Jones => jones_c(k),
+        }
+    }
+}
+
 /// The linearised section for the p-k method, in the units of Eq. 1 (coordinates
 /// `[hb, tb]`, time in s).
 #[derive(Debug, Clone, PartialEq)]
@@ -143,6 +176,8 @@ pub struct PkSection {
     pub plunge_length: f64,
     /// Elastic axis aft of mid-chord `a` (semichords).
     pub a: f64,
+    /// Lift-deficiency function (Theodorsen's unless stated).
+    pub lift_deficiency: LiftDeficiency,
 }
 
 /// One root of the p-k equation.
@@ -213,7 +248,7 @@ impl PkSection {
         let mut p = p0;
         let mut k = (p.im.abs() * b / u).max(1e-10);
         for _ in 0..500 {
-            let roots = self.roots(u, theodorsen(k))?;
+            let roots = self.roots(u, self.lift_deficiency.at(k))?;
             let next = roots
                 .iter()
                 .copied()
@@ -235,7 +270,7 @@ impl PkSection {
     fn initial_modes(&self, u: f64) -> Result<Vec<C64>> {
         // Start from the in-vacuo frequencies' scale for C, then converge each mode.
         let w = (self.stiffness[1][1] / self.mass[1][1]).abs().sqrt();
-        let roots = self.roots(u, theodorsen(w * self.semichord / u))?;
+        let roots = self.roots(u, self.lift_deficiency.at(w * self.semichord / u))?;
         let mut up: Vec<C64> = roots.iter().copied().filter(|r| r.im > 0.0).collect();
         up.sort_by(|x, y| x.im.total_cmp(&y.im));
         if up.len() < 2 {
@@ -306,12 +341,16 @@ fn poly_roots4(coef: &[C64]) -> Result<[C64; 4]> {
     Ok([z[0], z[1], z[2], z[3]])
 }
 
-/// Flutter speed by the p-k method over the sweep of `opt` (speeds in m/s): the two modes are
-/// tracked from `speed_min` in steps of `speed_step`; the first zero crossing of a mode's
-/// `Re p` is refined by bisection to `opt.tolerance`.
-pub fn pk_flutter(sec: &PkSection, opt: &FlutterOptions) -> Result<Flutter> {
+/// Flutter speed by the p-k method over the sweep of `opt` (speeds in m/s), with `make(U)` the
+/// section linearised at airspeed `U`: the two modes are tracked from `speed_min` in steps of
+/// `speed_step`; the first zero crossing of a mode's `Re p` is refined by bisection to
+/// `opt.tolerance`.
+pub fn pk_flutter(
+    make: &dyn Fn(f64) -> Result<PkSection>,
+    opt: &FlutterOptions,
+) -> Result<Flutter> {
     let mut u0 = opt.speed_min;
-    let mut modes = sec.initial_modes(u0)?;
+    let mut modes = make(u0)?.initial_modes(u0)?;
     if let Some(m) = modes.iter().find(|m| m.re > 0.0) {
         return Err(Error::invalid(
             "flutter.speed_min_m_s",
@@ -323,6 +362,7 @@ pub fn pk_flutter(sec: &PkSection, opt: &FlutterOptions) -> Result<Flutter> {
     }
     while u0 < opt.speed_max {
         let u1 = (u0 + opt.speed_step).min(opt.speed_max);
+        let sec = make(u1)?;
         let next: Vec<C64> = modes
             .iter()
             .map(|&g| sec.mode(u1, g).map(|r| r.p))
@@ -333,7 +373,7 @@ pub fn pk_flutter(sec: &PkSection, opt: &FlutterOptions) -> Result<Flutter> {
             let mut guess = modes[j];
             while hi - lo > opt.tolerance {
                 let mid = 0.5 * (lo + hi);
-                let r = sec.mode(mid, guess)?;
+                let r = make(mid)?.mode(mid, guess)?;
                 if r.p.re > 0.0 {
                     hi = mid;
                 } else {
@@ -342,7 +382,7 @@ pub fn pk_flutter(sec: &PkSection, opt: &FlutterOptions) -> Result<Flutter> {
                 }
             }
             let u = 0.5 * (lo + hi);
-            let r = sec.mode(u, guess)?;
+            let r = make(u)?.mode(u, guess)?;
             return Ok(Flutter::Flutter {
                 speed_m_s: u,
                 frequency_hz: r.p.im / (2.0 * PI),
