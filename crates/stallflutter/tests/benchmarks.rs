@@ -172,3 +172,61 @@ fn wagner_flutter_is_close_to_theodorsen_as_expected_from_jones() {
     assert!(fit <= worst, "{fit}");
     assert!(rel(uw, ut) < fit, "wagner {uw} vs theodorsen {ut}");
 }
+
+/// Lee, Price & Wong (1999) above flutter: a stable LCO, the same from a small and a large
+/// disturbance (0.1 %), converged in the step (0.1 % when dt is halved), and within 5 % of the
+/// first-harmonic (describing-function) estimate: the amplitude A at which the linear section
+/// with the equivalent pitch stiffness `1 + (9/4) A²` of `alpha + 3 alpha³` flutters at U.
+#[test]
+fn lee_price_wong_lco_above_flutter() {
+    use stallflutter::structure::SpringLaw;
+    let c = case("lee-price-wong-1999");
+    let model = Model::new(&c).unwrap();
+    let uf = model.flutter(0.0).unwrap().reduced_velocity().unwrap();
+    let v = 1.1 * uf;
+    let u = model.speed_from_reduced_velocity(v);
+    let opt = model.sim_options();
+    let amp = |o: &stallflutter::integrate::SimOptions| {
+        let s = model.simulate(u, 0.0, o).unwrap().summary;
+        assert_eq!(s.response.as_str(), "lco");
+        0.5 * s.pitch_pp_deg
+    };
+    let a1 = amp(&opt);
+    let mut big = opt;
+    big.initial.tb = 20f64.to_radians();
+    let a2 = amp(&big);
+    let mut half = opt;
+    half.dt *= 0.5;
+    let a3 = amp(&half);
+    let uf_keq = |a: f64| {
+        let mut cc = c.clone();
+        cc.structure.pitch_spring = SpringLaw::Polynomial {
+            coefficients: vec![1.0 + 2.25 * a * a],
+        };
+        Model::new(&cc)
+            .unwrap()
+            .flutter(0.0)
+            .unwrap()
+            .reduced_velocity()
+            .unwrap()
+    };
+    let (mut lo, mut hi) = (0.0, 1.0);
+    for _ in 0..40 {
+        let mid = 0.5 * (lo + hi);
+        if uf_keq(mid) < v {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let df = (0.5 * (lo + hi)).to_degrees();
+    eprintln!("LPW LCO at 1.1 U*: {a1:.4} deg (20 deg start {a2:.4}, dt/2 {a3:.4}), DF {df:.4}");
+    assert!(rel(a2, a1) < 1e-3);
+    assert!(rel(a3, a1) < 1e-3);
+    assert!(rel(a1, df) < 0.05);
+    // Below flutter the same disturbance decays.
+    let below = model
+        .simulate(model.speed_from_reduced_velocity(0.95 * uf), 0.0, &opt)
+        .unwrap();
+    assert_eq!(below.summary.response.as_str(), "decaying");
+}
