@@ -230,3 +230,39 @@ fn lee_price_wong_lco_above_flutter() {
         .unwrap();
     assert_eq!(below.summary.response.as_str(), "decaying");
 }
+
+/// The `quasi-steady` model (Theodorsen with `C = 1`, apparent mass kept) integrated as a
+/// time-domain system has the flutter point of the p-k method with `C = 1` (1e-6 relative).
+/// (On the Hodges & Pierce section it flutters far below the theodorsen speed, at
+/// U/(b w_theta) = 0.94: without the lag of `C(k)` the coupling is wrong; no external
+/// reference value is asserted.)
+#[test]
+fn quasi_steady_flutter_matches_pk_with_unit_lift_deficiency() {
+    use stallflutter::aero::theodorsen::{pk_flutter, LiftDeficiency};
+    use stallflutter::stability::Flutter;
+    let model = Model::new(&case("hodges-pierce-hp1")).unwrap();
+    let qs = model
+        .clone()
+        .with_aero(AeroKind::QuasiSteady)
+        .flutter(0.0)
+        .unwrap();
+    let make = |u: f64| {
+        let mut s = model.pk_section(u, 0.0)?;
+        s.lift_deficiency = LiftDeficiency::QuasiSteady;
+        Ok(s)
+    };
+    let Flutter::Flutter {
+        speed_m_s,
+        frequency_hz,
+        ..
+    } = pk_flutter(&make, &model.flutter_options()).unwrap()
+    else {
+        panic!("p-k with C = 1 does not flutter")
+    };
+    let uq = qs.speed_m_s().unwrap();
+    let ut = model.flutter(0.0).unwrap().speed_m_s().unwrap();
+    eprintln!("quasi-steady U* = {uq:.6} (p-k C = 1: {speed_m_s:.6}), theodorsen {ut:.6}");
+    assert!(rel(uq, speed_m_s) < 1e-6);
+    assert!(rel(qs.frequency_hz().unwrap(), frequency_hz) < 1e-6);
+    assert!(uq < ut);
+}

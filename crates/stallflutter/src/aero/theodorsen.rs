@@ -146,6 +146,8 @@ pub enum LiftDeficiency {
     /// Jones's approximation `C_J(k)` ([`jones_c`]): p-k then reproduces the `wagner` model's
     /// flutter point.
     Jones,
+    /// `C = 1`: p-k then reproduces the `quasi-steady` model's flutter point.
+    QuasiSteady,
 }
 
 impl LiftDeficiency {
@@ -154,6 +156,7 @@ impl LiftDeficiency {
         match self {
             LiftDeficiency::Theodorsen => theodorsen(k),
             LiftDeficiency::Jones => jones_c(k),
+            LiftDeficiency::QuasiSteady => C64::new(1.0, 0.0),
         }
     }
 }
