@@ -19,7 +19,7 @@ fn lee_price_wong_linear_flutter_speed() {
     let model = Model::new(&case("lee-price-wong-1999")).unwrap();
     let r = model.flutter(0.0).unwrap();
     let v = r.reduced_velocity().expect("flutters");
-    eprintln!("LPW U* = {v:.6}");
+    eprintln!("LPW U* = {v:.8}");
     assert!(rel(v, 6.2851) < 5e-4, "U* = {v}, expected 6.2851 +- 0.05 %");
 }
 
@@ -74,7 +74,7 @@ fn theodorsen_function_values() {
         (1.0, 0.539435, -0.100273),
     ] {
         let c = theodorsen(k);
-        eprintln!("C({k}) = {:.7} {:+.7} i", c.re, c.im);
+        eprintln!("C({k}) = {:.9} {:+.9} i", c.re, c.im);
         assert!((c.re - f).abs() < 1e-5, "F({k}) = {}", c.re);
         assert!((c.im - g).abs() < 1e-5, "G({k}) = {}", c.im);
     }
@@ -91,7 +91,7 @@ fn hodges_pierce_theodorsen_flutter() {
     let r = model.flutter(0.0).unwrap();
     let v = r.reduced_velocity().expect("flutters");
     let w = 2.0 * std::f64::consts::PI * r.frequency_hz().unwrap() / 1.0;
-    eprintln!("HP theodorsen: U* = {v:.6}, w/w_t = {w:.6}");
+    eprintln!("HP theodorsen: U* = {v:.8}, w/w_t = {w:.8}");
     assert!(rel(v, 2.1839) < 2e-3, "U* = {v}");
     assert!(rel(w, 0.6490) < 2e-3, "w/w_theta = {w}");
 }
@@ -106,7 +106,7 @@ fn hodges_pierce_wagner_flutter() {
     let r = model.flutter(0.0).unwrap();
     let v = r.reduced_velocity().expect("flutters");
     let w = 2.0 * std::f64::consts::PI * r.frequency_hz().unwrap() / 1.0;
-    eprintln!("HP wagner: U* = {v:.6}, w/w_t = {w:.6}");
+    eprintln!("HP wagner: U* = {v:.8}, w/w_t = {w:.8}");
     assert!(rel(v, 2.1704) < 2e-3, "U* = {v}");
     assert!(rel(w, 0.6443) < 2e-3, "w/w_theta = {w}");
 }
