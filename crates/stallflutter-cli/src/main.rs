@@ -325,8 +325,13 @@ fn flutter(a: FlutterArgs) -> Result<()> {
         );
         return Ok(());
     }
+    let method = if model.aero_kind() == AeroKind::Theodorsen {
+        "p-k method"
+    } else {
+        "eigenvalues at the static equilibrium"
+    };
     println!(
-        "Linear flutter ({} aerodynamics, eigenvalues at the static equilibrium)",
+        "Linear flutter ({} aerodynamics, {method})",
         model.aero_kind().as_str()
     );
     println!(
