@@ -266,3 +266,64 @@ fn quasi_steady_flutter_matches_pk_with_unit_lift_deficiency() {
     assert!(rel(qs.frequency_hz().unwrap(), frequency_hz) < 1e-6);
     assert!(uq < ut);
 }
+
+/// At a vanishing airspeed the `wagner` system's modes are those of the structure with the
+/// apparent mass `(1/mu) [[1, -a], [-a, 1/8 + a²]]` added to Eq. 1's mass matrix (the
+/// circulatory loads vanish like U, U²): checks `added_mass` and its use in the system against
+/// the 2×2 eigenproblem `det(K - w² (M + M_a)) = 0`, to 1e-4.
+#[test]
+fn wagner_apparent_mass_sets_the_low_speed_frequencies() {
+    let model = Model::new(&case("lee-price-wong-1999")).unwrap();
+    let st = model.stability(1e-4, 0.0).unwrap();
+    let s = model.section();
+    let a = 2.0 * s.x_ea - 1.0;
+    let mu = s.mu;
+    let m = [
+        [s.mass[0][0] + 1.0 / mu, s.mass[0][1] - a / mu],
+        [s.mass[1][0] - a / mu, s.mass[1][1] + (0.125 + a * a) / mu],
+    ];
+    let (k1, k2) = (s.k_plunge, s.k_pitch);
+    // det([[k1 - l m00, -l m01], [-l m10, k2 - l m11]]) = 0, l = w².
+    let qa = m[0][0] * m[1][1] - m[0][1] * m[1][0];
+    let qb = -(k1 * m[1][1] + k2 * m[0][0]);
+    let qc = k1 * k2;
+    let disc = (qb * qb - 4.0 * qa * qc).sqrt();
+    let mut w = [
+        ((-qb - disc) / (2.0 * qa)).sqrt(),
+        ((-qb + disc) / (2.0 * qa)).sqrt(),
+    ];
+    w.sort_by(f64::total_cmp);
+    let got: Vec<f64> = st.modes.iter().map(|md| md.imag).collect();
+    eprintln!("low-speed modes {got:?}, expected {w:?}");
+    assert_eq!(got.len(), 2);
+    for (g, e) in got.iter().zip(w) {
+        assert!(rel(*g, e) < 1e-4, "{g} vs {e}");
+    }
+}
+
+/// A `[section]` gives Eq. 1 the damping `2 zeta_h w_h`, `2 zeta_alpha r_alpha² w_alpha` (1/s)
+/// whatever the damping convention A3 (the conversion writes the matrix in that convention's
+/// units), to 1e-14.
+#[test]
+fn section_damping_is_independent_of_the_damping_convention() {
+    let base = std::fs::read_to_string(format!(
+        "{}/../../cases/lee-price-wong-1999.toml",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap()
+    .replace("zeta_h = 0.0", "zeta_h = 0.02")
+    .replace("zeta_alpha = 0.0", "zeta_alpha = 0.03");
+    for conv in [
+        "as-printed",
+        "per-airfoil-mass",
+        "per-total-mass",
+        "dimensional-si",
+    ] {
+        let text = format!("{base}\n[conventions]\ndamping = \"{conv}\"\n");
+        let c = Case::from_toml_str(&text).unwrap();
+        let d = Model::new(&c).unwrap().section().damping;
+        assert!((d[0][0] - 2.0 * 0.02 * 0.2).abs() < 1e-14, "{conv}: {d:?}");
+        assert!((d[1][1] - 2.0 * 0.03 * 0.25).abs() < 1e-14, "{conv}: {d:?}");
+        assert!(d[0][1].abs() < 1e-15 && d[1][0].abs() < 1e-15);
+    }
+}
