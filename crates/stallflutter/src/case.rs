@@ -82,8 +82,8 @@ pub struct StructureCase {
     pub plunge_spring: SpringLaw,
 }
 
-/// The classic nondimensional typical section (Bisplinghoff, Ashley & Halfman 1955; Lee, Price
-/// & Wong 1999; Hodges & Pierce 2011), an alternative to [`StructureCase`] (`[section]` in a case
+/// The classic nondimensional typical section (as in Lee, Price & Wong 1999 and Hodges & Pierce
+/// 2011), an alternative to [`StructureCase`] (`[section]` in a case
 /// file). The plunging mass equals the airfoil mass (`mu_e = 1`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]

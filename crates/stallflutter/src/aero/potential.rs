@@ -1,7 +1,7 @@
 //! Incompressible thin-airfoil (potential-flow) aerodynamics: Wagner's indicial function in
 //! R. T. Jones's approximation ([`Wagner`], two augmented states) and the quasi-steady limit
 //! ([`QuasiSteady`], no states), both with the non-circulatory (apparent-mass) terms of
-//! Theodorsen's theory (Theodorsen 1935; Bisplinghoff, Ashley & Halfman 1955, §5-6).
+//! Theodorsen's theory (Theodorsen 1935, NACA Report 496; R. T. Jones 1940, NACA Report 681).
 //!
 //! Notation: semichord `b = c/2`, elastic axis `a` semichords aft of mid-chord
 //! (`a = 2 x_ea - 1`), plunge `h = L hb` positive down, pitch `alpha` nose up, `s = U t / b`.
@@ -196,8 +196,8 @@ impl AeroModel for Wagner {
 /// Quasi-steady thin-airfoil aerodynamics: Theodorsen's theory with `C(k) = 1`, i.e.
 /// `alpha_E = alpha_3/4 = alpha + h'/U + b (1/2 - a) alpha'/U`, with the same non-circulatory
 /// (apparent-mass and `(pi/2) q`) terms as [`Wagner`]. No states. (This is the "quasi-steady"
-/// aerodynamics of Fung 1955, §6.4 and Hodges & Pierce 2011, §5.5; it is not the simpler
-/// "steady" `Cl = 2 pi alpha`.)
+/// aerodynamics of the textbooks, i.e. the low-frequency limit of Theodorsen's loads; it is not
+/// the simpler "steady" `Cl = 2 pi alpha`.)
 #[derive(Debug, Clone, PartialEq)]
 pub struct QuasiSteady {
     g: Thin,
