@@ -1,6 +1,7 @@
 //! The `Case` class: a validated case and the analyses run on it.
 
 use crate::convert::{airspeed, model, preset, to_py};
+use crate::driver::{self, PitchingArgs, PyPitching};
 use crate::errors::{case_err, case_err_prefixed, run_err, schema_err};
 use crate::simulation::PySimulation;
 use crate::sweep;
@@ -18,8 +19,14 @@ use std::path::PathBuf;
 /// value, edit `case.to_dict()` and call `Case.from_dict` again. Every constructor validates
 /// the case and raises `CaseError` with the library's message naming the offending key.
 ///
-/// Analyses: `flutter()`, `simulate()`, `stability()` and `sweep()` / `sweep_arrays()`; they
-/// release the GIL while the engine runs, so other Python threads keep running.
+/// Analyses: `flutter()`, `simulate()`, `stability()`, `sweep()` / `sweep_arrays()` and
+/// `pitching()` (prescribed motion, aerodynamics alone); they release the GIL while the
+/// engine runs, so other Python threads keep running.
+///
+/// Aerodynamic models (`aero=`): `"bl"` (Beddoes-Leishman, 12 states), `"bl-attached"` (its
+/// attached-flow part, 8 states, linear), `"wagner"` (incompressible thin airfoil, Wagner's
+/// function), `"quasi-steady"` (thin airfoil, `C(k) = 1`) and `"theodorsen"` (frequency
+/// domain: `flutter()` only, p-k method).
 #[pyclass(name = "Case", module = "stallflutter", frozen, eq)]
 #[derive(Debug, Clone, PartialEq)]
 pub struct PyCase {
@@ -28,7 +35,7 @@ pub struct PyCase {
 
 /// The `OSError` subclass Python's `open()` would raise for `e` on `path` (errno, message and
 /// `filename` set).
-fn os_error(py: Python<'_>, e: &std::io::Error, path: &str) -> PyErr {
+pub(crate) fn os_error(py: Python<'_>, e: &std::io::Error, path: &str) -> PyErr {
     let errno = e.raw_os_error();
     let strerror = errno
         .and_then(|n| {
@@ -67,6 +74,16 @@ impl PyCase {
     #[staticmethod]
     fn dos_santos_2017() -> Self {
         Self::default()
+    }
+
+    /// The shipped NACA 0012, M = 0.3 case (`cases/naca0012-m03.toml`: the conditions of
+    /// McAlister et al. 1982, NASA TM-84245): the default case of `stallflutter.pitching`,
+    /// as of the CLI's `pitching`.
+    #[staticmethod]
+    fn naca0012_m03() -> Self {
+        Self {
+            inner: driver::naca0012_m03(),
+        }
     }
 
     /// Read and validate a TOML case file.
@@ -154,8 +171,9 @@ impl PyCase {
     ///
     /// Args:
     ///     preset_deg: preset angle (deg); `None` = the case's `structure.preset_deg`.
-    ///     aero: `"bl"` (12 states) or `"bl-attached"` (8 states, linear); `None` = the
-    ///         case's `[aero] model`.
+    ///     aero: `"bl"` (12 states), `"bl-attached"` (8 states, linear), `"wagner"`,
+    ///         `"quasi-steady"` or `"theodorsen"` (p-k method); `None` = the case's
+    ///         `[aero] model`.
     ///
     /// Returns:
     ///     dict with the keys of one element of the CLI's `results` array: `preset_deg`,
@@ -187,7 +205,9 @@ impl PyCase {
     ///     preset_deg: preset angle (deg); `None` = the case's `structure.preset_deg`.
     ///     duration_s: simulated time (s); `None` = the case's `simulation.duration_s`.
     ///     dt_s: time step (s); `None` = the case's `simulation.dt_s`.
-    ///     aero: `"bl"` or `"bl-attached"`; `None` = the case's `[aero] model`.
+    ///     aero: `"bl"`, `"bl-attached"`, `"wagner"` or `"quasi-steady"` (time-domain
+    ///         models; `"theodorsen"` is for `flutter` only); `None` = the case's
+    ///         `[aero] model`.
     ///     reduced_velocity: airspeed as `U / (b w_t)` instead of `speed_m_s`.
     ///
     /// Returns:
@@ -243,7 +263,9 @@ impl PyCase {
     /// Args:
     ///     speed_m_s: airspeed U (m/s).
     ///     preset_deg: preset angle (deg); `None` = the case's `structure.preset_deg`.
-    ///     aero: `"bl"` or `"bl-attached"`; `None` = the case's `[aero] model`.
+    ///     aero: `"bl"`, `"bl-attached"`, `"wagner"` or `"quasi-steady"` (time-domain
+    ///         models; `"theodorsen"` is for `flutter` only); `None` = the case's
+    ///         `[aero] model`.
     ///     reduced_velocity: airspeed as `U / (b w_t)` instead of `speed_m_s`.
     ///
     /// Returns:
@@ -283,7 +305,9 @@ impl PyCase {
     ///         or one number; each finite and > 0. Sorted and de-duplicated by the engine.
     ///     presets: preset angle(s) (deg): a number or an iterable of numbers; `None` = the
     ///         case's `structure.preset_deg`.
-    ///     aero: `"bl"` or `"bl-attached"`; `None` = the case's `[aero] model`.
+    ///     aero: `"bl"`, `"bl-attached"`, `"wagner"` or `"quasi-steady"` (time-domain
+    ///         models; `"theodorsen"` is for `flutter` only); `None` = the case's
+    ///         `[aero] model`.
     ///     branches: iterable of `"up"`, `"down"`, `"fresh"`, or one comma-separated string
     ///         (`"up,down"`, as the CLI's `--branches`); `None` = all three.
     ///     duration_s: simulated time per point (s), > the case's `dt_s`; `None` = the case's
@@ -299,7 +323,8 @@ impl PyCase {
     ///
     /// Raises:
     ///     ArgumentError: no airspeeds, an airspeed not finite or <= 0 or above Mach 0.7, a
-    ///         preset outside (-90, 90) deg, an unknown branch or `aero`, a bad `duration_s`.
+    ///         preset outside (-90, 90) deg, an unknown branch or `aero` (or `"theodorsen"`),
+    ///         a bad `duration_s`.
     ///     TypeError: `speeds` / `presets` / `branches` of the wrong type.
     #[pyo3(
         signature = (speeds, presets = None, aero = None, branches = None, duration_s = None),
@@ -349,6 +374,58 @@ impl PyCase {
     ) -> PyResult<Bound<'py, PyDict>> {
         let (_, points) = sweep::run(py, &self.inner, speeds, presets, aero, branches, duration_s)?;
         sweep::arrays(py, &points)
+    }
+
+    /// Prescribed pitching motion on this case, aerodynamic model alone, as
+    /// `stallflutter pitching CASE`: `stallflutter.pitching(..., case=self)`.
+    ///
+    /// Only the case's chord, speed of sound and `[aero]` are used. See
+    /// `stallflutter.pitching` for the arguments, the result and the errors.
+    #[pyo3(
+        signature = (
+            mach = None,
+            k = None,
+            mean_deg = None,
+            amplitude_deg = None,
+            axis = 0.25,
+            aero = Some("bl"),
+            compare = None,
+            steps_per_cycle = None,
+            max_cycles = 60,
+        ),
+        text_signature = "($self, mach=None, k=None, mean_deg=None, amplitude_deg=None, \
+                          axis=0.25, aero='bl', compare=None, steps_per_cycle=None, \
+                          max_cycles=60)"
+    )]
+    #[allow(clippy::too_many_arguments)]
+    fn pitching(
+        &self,
+        py: Python<'_>,
+        mach: Option<f64>,
+        k: Option<f64>,
+        mean_deg: Option<f64>,
+        amplitude_deg: Option<f64>,
+        axis: f64,
+        aero: Option<&str>,
+        compare: Option<PathBuf>,
+        steps_per_cycle: Option<i64>,
+        max_cycles: i64,
+    ) -> PyResult<PyPitching> {
+        driver::run(
+            py,
+            &self.inner,
+            PitchingArgs {
+                mach,
+                k,
+                mean_deg,
+                amplitude_deg,
+                axis,
+                aero,
+                compare,
+                steps_per_cycle,
+                max_cycles,
+            },
+        )
     }
 
     fn __repr__(&self) -> String {

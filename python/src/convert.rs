@@ -16,7 +16,9 @@ pub(crate) fn to_py<'py, T: Serialize>(py: Python<'py>, value: &T) -> PyResult<B
     py.import("json")?.getattr("loads")?.call1((text,))
 }
 
-/// The aerodynamic model: `None` = the case's `[aero] model`, else `"bl"` or `"bl-attached"`.
+/// The aerodynamic model: `None` = the case's `[aero] model`, else one of the library's names
+/// (`"bl"`, `"bl-attached"`, `"wagner"`, `"quasi-steady"`, `"theodorsen"`; the library decides
+/// which analyses accept which).
 pub(crate) fn aero_kind(py: Python<'_>, case: &Case, aero: Option<&str>) -> PyResult<AeroKind> {
     match aero {
         None => Ok(case.aero.model),

@@ -29,7 +29,7 @@ create_exception!(
     ArgumentError,
     StallflutterError,
     "An argument of a call is invalid (e.g. airspeed <= 0 or NaN, unknown `aero` model, \
-     bad time step)."
+     bad time step, Mach number out of range, a `compare` file that is not a measured frame)."
 );
 create_exception!(
     stallflutter,
@@ -91,7 +91,16 @@ pub(crate) fn schema_err(py: Python<'_>, msg: String, field: Option<&str>) -> Py
 /// A library error raised by a run on a valid case: invalid values are the call's arguments
 /// (`ArgumentError`), numerical failures are `NumericalError`.
 pub(crate) fn run_err(py: Python<'_>, e: Error) -> PyErr {
-    let msg = e.to_string();
+    run_err_prefixed(py, e, None)
+}
+
+/// As [`run_err`], with the message prefixed by `prefix: ` (the file name of an input file
+/// given as an argument, e.g. `compare`, like the CLI).
+pub(crate) fn run_err_prefixed(py: Python<'_>, e: Error, prefix: Option<&str>) -> PyErr {
+    let msg = match prefix {
+        Some(p) => format!("{p}: {e}"),
+        None => e.to_string(),
+    };
     let err = match e {
         Error::Invalid { .. } => ArgumentError::new_err(msg),
         Error::Parse(_) => CaseError::new_err(msg),

@@ -10,19 +10,16 @@
 //! * [`convert`]: argument parsing shared by all entry points (aerodynamic model, airspeed or
 //!   reduced velocity, preset) and the serde -> Python conversion of library records.
 //! * [`case`]: the `Case` class (construction, serialization, `flutter`, `simulate`,
-//!   `stability`, `sweep`, `sweep_arrays`).
+//!   `stability`, `sweep`, `sweep_arrays`, `pitching`).
 //! * [`simulation`]: the `Simulation` result class (numpy time series + summary dict).
 //! * [`sweep`]: argument resolution and result conversion of `Case.sweep` /
 //!   `Case.sweep_arrays` (the library's bifurcation sweep, as the CLI's `sweep --json`).
-//!
-//! Planned (issue 5, once the library has it): the prescribed-motion driver
-//! `stallflutter.pitching(...)` goes into a `driver` module registered below as a module-level
-//! function, following the pattern of `sweep`: resolve arguments with [`convert`], run the
-//! library call inside `py.detach`, map errors with [`errors::run_err`], convert records with
-//! [`convert::to_py`].
+//! * [`driver`]: `stallflutter.pitching` / `Case.pitching`, the prescribed-motion driver (the
+//!   CLI's `pitching --json`), and the `Pitching` result class (numpy cycle + summary dict).
 
 mod case;
 mod convert;
+mod driver;
 mod errors;
 mod simulation;
 mod sweep;
@@ -38,9 +35,13 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
         stallflutter::case::DOS_SANTOS_2017_TOML,
     )?;
     m.add("SERIES_FIELDS", simulation::SERIES_FIELDS.to_vec())?;
+    m.add("NACA0012_M03_TOML", driver::NACA0012_M03_TOML)?;
     m.add("SWEEP_FIELDS", sweep::SWEEP_FIELDS.to_vec())?;
+    m.add("PITCHING_FIELDS", driver::PITCHING_FIELDS.to_vec())?;
     errors::register(m)?;
     m.add_class::<case::PyCase>()?;
     m.add_class::<simulation::PySimulation>()?;
+    m.add_class::<driver::PyPitching>()?;
+    m.add_function(wrap_pyfunction!(driver::pitching, m)?)?;
     Ok(())
 }

@@ -85,7 +85,7 @@ pub struct PySimulation {
 }
 
 /// A read-only numpy array that owns the vector's buffer (no copy).
-fn array<'py, T: numpy::Element>(py: Python<'py>, v: Vec<T>) -> Py<PyArray1<T>> {
+pub(crate) fn array<'py, T: numpy::Element>(py: Python<'py>, v: Vec<T>) -> Py<PyArray1<T>> {
     let a = PyArray1::from_vec(py, v);
     a.readwrite().make_nonwriteable();
     a.unbind()

@@ -11,8 +11,11 @@
 //! | 3 | `tb'` | rad/s |
 //! | 4.. | aerodynamic states `x1..xN` | model-specific |
 //!
-//! Kinematics (Eq. 2–3): `alpha = tb + theta_p + atan(L hb' / U)` with `L` the plunge length
-//! scale of convention A1, and `q = tb' c / U`. Models that are linear potential flow
+//! Kinematics (Eq. 2–3): `alpha = tb + theta_p + atan(h_p' / U)` with `h_p'` the downward
+//! velocity of the aerodynamic model's input point, `h_p' = L hb' - (x_ea - x_p) c tb'` (`L`
+//! the plunge length scale of convention A1; `x_p = x_ea` unless the model says otherwise:
+//! Beddoes–Leishman uses the quarter chord, which is the elastic axis of the paper's section),
+//! and `q = tb' c / U`. Models that are linear potential flow
 //! ([`AeroModel::linear_kinematics`]: `wagner`, `quasi-steady`) get the linearised
 //! `alpha = tb + theta_p + L hb' / U`, the kinematics their theory is derived with.
 //!
@@ -63,7 +66,7 @@ impl<A: AeroModel> System<A> {
     /// Angle of attack (rad) and dimensionless pitch rate from the structural state, Eq. 2–3.
     #[inline]
     pub fn kinematics(&self, y: &[f64]) -> (f64, f64) {
-        let r = self.plunge_length * y[2] / self.speed;
+        let r = self.plunge_rate(y[2], y[3]) / self.speed;
         let alpha = y[1]
             + self.preset
             + if self.aero.linear_kinematics() {
@@ -73,6 +76,18 @@ impl<A: AeroModel> System<A> {
             };
         let q = y[3] * self.section.chord / self.speed;
         (alpha, q)
+    }
+
+    /// Downward velocity (m/s) of the aerodynamic model's input point
+    /// ([`AeroModel::input_point`], the elastic axis by default) for rates `hb'`, `tb'`; the
+    /// same linear map gives its acceleration from `hb''`, `tb''`.
+    #[inline]
+    fn plunge_rate(&self, hbd: f64, tbd: f64) -> f64 {
+        let lever = match self.aero.input_point() {
+            Some(xp) => (self.section.x_ea - xp) * self.section.chord,
+            None => 0.0,
+        };
+        self.plunge_length * hbd - lever * tbd
     }
 
     /// Right-hand side `y' = f(y)` with the discrete mode frozen; writes `dy` (first
@@ -107,11 +122,12 @@ impl<A: AeroModel> System<A> {
         dy[1] = y[3];
         dy[2] = acc[0];
         dy[3] = acc[1];
-        let r = self.plunge_length * y[2] / self.speed;
+        let r = self.plunge_rate(y[2], y[3]) / self.speed;
+        let r_dot = self.plunge_rate(acc[0], acc[1]) / self.speed;
         let alpha_dot = if self.aero.linear_kinematics() {
-            y[3] + self.plunge_length * acc[0] / self.speed
+            y[3] + r_dot
         } else {
-            y[3] + self.plunge_length * acc[0] / self.speed / (1.0 + r * r)
+            y[3] + r_dot / (1.0 + r * r)
         };
         let input = AeroInput {
             alpha,
@@ -149,5 +165,24 @@ impl<A: AeroModel> System<A> {
     /// Reduced velocity `U / (b w_t)` of this system.
     pub fn reduced_velocity(&self) -> f64 {
         self.speed / (self.section.semichord() * self.section.omega_pitch)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::{Case, Model};
+
+    #[test]
+    fn beddoes_leishman_takes_its_angle_of_attack_at_the_quarter_chord() {
+        let mut case = Case::dos_santos_2017();
+        case.structure.elastic_axis = 0.4;
+        let model = Model::new(&case).unwrap();
+        let sys = model.system(15.0, 0.0).unwrap();
+        let (hbd, tbd) = (0.3, 2.0);
+        let (alpha, q) = sys.kinematics(&[0.0, 0.01, hbd, tbd]);
+        // Quarter chord 0.15 c ahead of the axis: nose-up rotation lifts it at 0.15 c tb'.
+        let hp = 0.125 * hbd - 0.15 * 0.25 * tbd;
+        assert!((alpha - (0.01 + (hp / 15.0).atan())).abs() < 1e-15);
+        assert!((q - tbd * 0.25 / 15.0).abs() < 1e-15);
     }
 }

@@ -739,6 +739,10 @@ impl AeroModel for BeddoesLeishman {
         out
     }
 
+    fn input_point(&self) -> Option<f64> {
+        Some(0.25)
+    }
+
     fn state_scale(&self, i: usize) -> f64 {
         if i < 8 {
             1.0 / self.a[i].abs()

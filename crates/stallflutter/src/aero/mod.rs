@@ -168,6 +168,15 @@ pub trait AeroModel {
     fn linear_kinematics(&self) -> bool {
         false
     }
+
+    /// Chord position (fraction of chord from the leading edge) whose plunge velocity defines
+    /// the angle of attack, `alpha = theta + atan(h_p'/U)` with `h_p' = h' - (x_ea - x_p) c theta'`;
+    /// `None` for the elastic axis. Beddoes–Leishman takes its inputs at the quarter chord (its
+    /// `q` terms are those of pitch about the quarter chord); for `x_ea = 0.25`, as in the
+    /// paper's section, both are the same.
+    fn input_point(&self) -> Option<f64> {
+        None
+    }
 }
 
 /// Any of the library's aerodynamic models, prepared for one airspeed (static dispatch by
@@ -345,5 +354,9 @@ impl AeroModel for AnyAero {
 
     fn linear_kinematics(&self) -> bool {
         each!(self, |m| m.linear_kinematics())
+    }
+
+    fn input_point(&self) -> Option<f64> {
+        each!(self, |m| m.input_point())
     }
 }
