@@ -3,7 +3,8 @@
 A 2-DOF pitch-plunge typical section with nonlinear springs and a preset incidence, coupled to
 the 12-state Beddoes-Leishman dynamic-stall model (dos Santos, Pereira & Marques 2017,
 J. Fluids Struct. 74, 19-34): time simulation, static equilibrium, eigenvalue stability,
-flutter speed and bifurcation sweeps over airspeed. The engine is the Rust library
+flutter speed and bifurcation sweeps over airspeed; and the aerodynamic models alone under a
+prescribed pitching motion, compared with measured loops (NASA TM-84245). The engine is the Rust library
 `stallflutter`; this package is a thin binding over it, and its results are identical to the
 command-line tool's `--json` output.
 
@@ -23,37 +24,48 @@ Example:
     >>> cols = case.sweep_arrays([12.0, 14.0, 16.0], branches="fresh", duration_s=6.0)
     >>> cols["pitch_pp_deg"].shape
     (3,)
+    >>> loop = sf.pitching(0.3, 0.1, 10.0, 5.0)     # NACA 0012, M = 0.3: the CLI's default
+    >>> loop.summary["converged"], loop.cl.shape == loop.phase_deg.shape
+    (True, True)
 
 Errors are `ValueError` subclasses: `CaseError` (bad case), `ArgumentError` (bad argument)
 and `NumericalError` (a numerical procedure failed), all derived from `StallflutterError`.
-A missing case file raises `FileNotFoundError`.
+A missing case file or `compare` file raises `FileNotFoundError`.
+
+Aerodynamic models (`aero=`): "bl", "bl-attached", "wagner", "quasi-steady" (time domain:
+every analysis) and "theodorsen" (frequency domain: `Case.flutter` only).
 """
 
 from ._native import (
     DOS_SANTOS_2017_TOML,
+    NACA0012_M03_TOML,
+    PITCHING_FIELDS,
     SERIES_FIELDS,
     SWEEP_FIELDS,
     ArgumentError,
     Case,
     CaseError,
     NumericalError,
+    Pitching,
     Simulation,
     StallflutterError,
     __version__,
+    pitching,
 )
-
-# Planned entry point (see issue 5): the prescribed-motion driver `pitching(...)` is added
-# here once the library provides it.
 
 __all__ = [
     "Case",
     "Simulation",
+    "Pitching",
+    "pitching",
     "StallflutterError",
     "CaseError",
     "ArgumentError",
     "NumericalError",
     "DOS_SANTOS_2017_TOML",
+    "NACA0012_M03_TOML",
     "SERIES_FIELDS",
     "SWEEP_FIELDS",
+    "PITCHING_FIELDS",
     "__version__",
 ]

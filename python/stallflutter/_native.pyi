@@ -13,12 +13,22 @@ DOS_SANTOS_2017_TOML: Final[str]
 SERIES_FIELDS: Final[list[str]]
 """Names of the `Simulation` time series, in the column order of the CLI's CSV."""
 
+NACA0012_M03_TOML: Final[str]
+"""The shipped NACA 0012, M = 0.3 case (`cases/naca0012-m03.toml`) as TOML text: the default
+case of `pitching`."""
+PITCHING_FIELDS: Final[list[str]]
+"""Names of the `Pitching` cycle arrays, in the column order of the CLI's `cycle.csv`."""
+
 SWEEP_FIELDS: Final[list[str]]
 """Keys of the `Case.sweep_arrays` columns, in order: the columns of the CLI's
 `bifurcation.csv` (the first nine are a `sweep` point's keys), then `pitch_pp_deg` and
 `plunge_pp_mm`."""
 
-_AeroModel = Literal["bl", "bl-attached"]
+_AeroModel = Literal["bl", "bl-attached", "wagner", "quasi-steady", "theodorsen"]
+"""Every aerodynamic model: `Case.flutter` accepts all of them."""
+_TimeDomainAero = Literal["bl", "bl-attached", "wagner", "quasi-steady"]
+"""The time-domain models: `simulate`, `stability`, `sweep`, `pitching` (`"theodorsen"` is
+frequency-domain, for the flutter search only, and raises `ArgumentError` there)."""
 _Branch = Literal["up", "down", "fresh"]
 _Response = Literal["decaying", "lco", "growing", "diverging", "irregular"]
 
@@ -38,7 +48,7 @@ class _SweepPoint(TypedDict):
 class _SweepResult(TypedDict):
     """Result of `Case.sweep`: the object printed by `stallflutter sweep --json`."""
 
-    aero: _AeroModel
+    aero: _TimeDomainAero
     points: list[_SweepPoint]
 
 class StallflutterError(ValueError):
@@ -54,7 +64,8 @@ class CaseError(StallflutterError):
     """The case is invalid: TOML syntax, unknown or missing keys, or a value out of range."""
 
 class ArgumentError(StallflutterError):
-    """An argument of a call is invalid (airspeed <= 0 or NaN, unknown `aero`, bad step)."""
+    """An argument of a call is invalid (airspeed <= 0 or NaN, unknown `aero`, bad step,
+    Mach number out of range, a `compare` file that is not a measured frame)."""
 
 class NumericalError(StallflutterError):
     """A numerical procedure failed (e.g. the equilibrium search did not converge)."""
@@ -65,7 +76,9 @@ class Case:
 
     Build with `Case.default()`, `Case.from_toml(path)`, `Case.from_toml_str(text)` or
     `Case.from_dict(d)`; to change a value, edit `to_dict()` and call `from_dict` again.
-    Analyses: `flutter`, `simulate`, `stability`, `sweep` and `sweep_arrays`.
+    Analyses: `flutter`, `simulate`, `stability`, `sweep`, `sweep_arrays` and `pitching`.
+    Aerodynamic models (`aero=`): `"bl"`, `"bl-attached"`, `"wagner"`, `"quasi-steady"`
+    (time domain, every analysis) and `"theodorsen"` (frequency domain, `flutter` only).
     """
 
     @staticmethod
@@ -74,6 +87,9 @@ class Case:
     @staticmethod
     def dos_santos_2017() -> Case:
         """Alias of `Case.default()`."""
+    @staticmethod
+    def naca0012_m03() -> Case:
+        """The shipped NACA 0012, M = 0.3 case (NASA TM-84245 conditions): `pitching`'s default."""
     @staticmethod
     def from_toml(path: str | os.PathLike[str]) -> Case:
         """Read and validate a TOML case file.
@@ -111,7 +127,9 @@ class Case:
     ) -> dict[str, Any]:
         """Linear flutter search at one preset, as one result of `stallflutter flutter --json`.
 
-        `None` for `preset_deg` / `aero` means the case's preset / `[aero] model`. Returns a
+        `aero`: `"bl"`, `"bl-attached"`, `"wagner"`, `"quasi-steady"` (eigenvalues of the
+        time-domain model) or `"theodorsen"` (p-k method). `None` for `preset_deg` / `aero`
+        means the case's preset / `[aero] model`. Returns a
         dict with `preset_deg`, `aero`, `status` (`"flutter"`, `"non-smooth"`, `"none"`),
         `flutter_speed_m_s`, `reduced_velocity`, `frequency_hz`, `note` and `detail`.
         """
@@ -121,7 +139,7 @@ class Case:
         preset_deg: float | None = 0.0,
         duration_s: float | None = None,
         dt_s: float | None = None,
-        aero: _AeroModel | None = "bl",
+        aero: _TimeDomainAero | None = "bl",
         reduced_velocity: float | None = None,
     ) -> Simulation:
         """Time simulation from the case's initial disturbance, as `stallflutter simulate`.
@@ -135,7 +153,7 @@ class Case:
         self,
         speed_m_s: float | None = None,
         preset_deg: float | None = 0.0,
-        aero: _AeroModel | None = "bl",
+        aero: _TimeDomainAero | None = "bl",
         reduced_velocity: float | None = None,
     ) -> dict[str, Any]:
         """Static equilibrium and eigenvalues, as `stallflutter stability --json`.
@@ -147,7 +165,7 @@ class Case:
         self,
         speeds: Iterable[SupportsFloat] | SupportsFloat,
         presets: Iterable[SupportsFloat] | SupportsFloat | None = None,
-        aero: _AeroModel | None = None,
+        aero: _TimeDomainAero | None = None,
         branches: Iterable[_Branch] | str | None = ("up", "down", "fresh"),
         duration_s: float | None = None,
     ) -> _SweepResult:
@@ -170,7 +188,7 @@ class Case:
         self,
         speeds: Iterable[SupportsFloat] | SupportsFloat,
         presets: Iterable[SupportsFloat] | SupportsFloat | None = None,
-        aero: _AeroModel | None = None,
+        aero: _TimeDomainAero | None = None,
         branches: Iterable[_Branch] | str | None = ("up", "down", "fresh"),
         duration_s: float | None = None,
     ) -> dict[str, npt.NDArray[Any]]:
@@ -183,6 +201,19 @@ class Case:
         columns of the CLI's `bifurcation.csv`), `pitch_pp_deg` and `plunge_pp_mm`. Same
         arguments and errors as `sweep`.
         """
+    def pitching(
+        self,
+        mach: float | None = None,
+        k: float | None = None,
+        mean_deg: float | None = None,
+        amplitude_deg: float | None = None,
+        axis: float = 0.25,
+        aero: _TimeDomainAero | None = "bl",
+        compare: str | os.PathLike[str] | None = None,
+        steps_per_cycle: int | None = None,
+        max_cycles: int = 60,
+    ) -> Pitching:
+        """Prescribed pitching motion on this case: `stallflutter.pitching(..., case=self)`."""
     def __eq__(self, other: object) -> bool: ...
     def __reduce__(self) -> tuple[Any, tuple[dict[str, Any]]]: ...
     def __copy__(self) -> Case: ...
@@ -248,3 +279,139 @@ class Simulation:
         """The time series as `{name: array}` in the order of `SERIES_FIELDS`."""
     def __len__(self) -> int:
         """Number of stored samples."""
+
+class _CycleSummary(TypedDict):
+    """`Pitching.summary["summary"]`: extremes and means over the converged cycle."""
+
+    cl_max: float
+    cl_min: float
+    cn_max: float
+    cm_min: float
+    cm_max: float
+    cd_max: float
+    cl_mean: float
+    cd_mean: float
+    cm_mean: float
+    pitch_damping: float | None
+    """`None` for zero amplitude (the CLI prints `null`)."""
+
+class _Comparison(TypedDict):
+    """`Pitching.summary["comparison"]`: errors of the cycle against the measured frame."""
+
+    cl_rms_error: float | None
+    cm_rms_error: float | None
+    cd_rms_error: float | None
+    cl_rms_error_phase_series: float | None
+    cm_rms_error_phase_series: float | None
+    cl_max_model: float
+    cl_max_measured: float | None
+    cm_min_model: float
+    cm_min_measured: float | None
+
+class _PitchingSummary(TypedDict, total=False):
+    """`Pitching.summary`: the object printed by `stallflutter pitching --json`
+    (`comparison` only when a measured frame was given)."""
+
+    cl_max: float
+    cl_min: float
+    cm_min: float
+    cycles: int
+    converged: bool
+    cycle_difference: float
+    steps_per_cycle: int
+    aero: _TimeDomainAero
+    mach: float
+    reduced_frequency: float
+    mean_deg: float
+    amplitude_deg: float
+    axis: float
+    speed_m_s: float
+    chord_m: float
+    frequency_hz: float
+    summary: _CycleSummary
+    comparison: _Comparison
+
+@final
+class Pitching:
+    """Result of `pitching`: the converged cycle as read-only 1-D numpy arrays and `summary`.
+
+    All arrays have `steps_per_cycle + 1` samples, from phase -90 deg (minimum incidence) to
+    270 deg (a closed loop). Not converging is not an error: check `summary["converged"]`.
+    """
+
+    @property
+    def phase_deg(self) -> npt.NDArray[np.float64]:
+        """Phase (deg), -90 to 270: `pitch = mean + amplitude * sin(phase)`."""
+    @property
+    def t_s(self) -> npt.NDArray[np.float64]:
+        """Time since the start of the cycle (s)."""
+    @property
+    def pitch_deg(self) -> npt.NDArray[np.float64]:
+        """Pitch angle (deg)."""
+    @property
+    def alpha_deg(self) -> npt.NDArray[np.float64]:
+        """Angle of attack at the quarter chord (deg), the model's input."""
+    @property
+    def q(self) -> npt.NDArray[np.float64]:
+        """Dimensionless pitch rate `q = theta' c / U`."""
+    @property
+    def cn(self) -> npt.NDArray[np.float64]:
+        """Normal-force coefficient."""
+    @property
+    def ct(self) -> npt.NDArray[np.float64]:
+        """Chordwise-force coefficient (positive towards the leading edge)."""
+    @property
+    def cl(self) -> npt.NDArray[np.float64]:
+        """Lift coefficient."""
+    @property
+    def cd(self) -> npt.NDArray[np.float64]:
+        """Pressure-drag estimate `Cn sin(alpha) - Ct cos(alpha)`."""
+    @property
+    def cm(self) -> npt.NDArray[np.float64]:
+        """Pitching moment about the quarter chord (nose up positive)."""
+    @property
+    def cm_axis(self) -> npt.NDArray[np.float64]:
+        """Pitching moment about the pitch axis."""
+    @property
+    def cn_prime(self) -> npt.NDArray[np.float64]:
+        """Lagged normal force Cn' (model diagnostic)."""
+    @property
+    def f_a(self) -> npt.NDArray[np.float64]:
+        """Delayed separation point f_a (model diagnostic)."""
+    @property
+    def flow_phase(self) -> npt.NDArray[np.uint8]:
+        """Flow phase code: 0 attached, 1 vortex shedding, 2 reattachment."""
+    @property
+    def summary(self) -> _PitchingSummary:
+        """The dict printed by `stallflutter pitching --json`."""
+    def series(self) -> dict[str, npt.NDArray[Any]]:
+        """The cycle as `{name: array}` in the order of `PITCHING_FIELDS`."""
+    def __len__(self) -> int:
+        """Number of samples (`steps_per_cycle + 1`)."""
+
+def pitching(
+    mach: float | None = None,
+    k: float | None = None,
+    mean_deg: float | None = None,
+    amplitude_deg: float | None = None,
+    axis: float = 0.25,
+    aero: _TimeDomainAero | None = "bl",
+    case: Case | None = None,
+    compare: str | os.PathLike[str] | None = None,
+    steps_per_cycle: int | None = None,
+    max_cycles: int = 60,
+) -> Pitching:
+    """Prescribed pitching motion, aerodynamic model alone, as `stallflutter pitching --json`.
+
+    `pitch = mean_deg + amplitude_deg * sin(phase)` about `axis` (fraction of chord from the
+    leading edge) at reduced frequency `k = omega b / U`, airspeed `U = mach * a` with the
+    case's speed of sound and chord. `case=None` is the shipped NACA 0012 M = 0.3 case
+    (`Case.naca0012_m03()`), the CLI's default; `aero=None` is the case's `[aero] model`.
+    `compare`: a measured frame (NASA TM-84245 CSV) adding `summary["comparison"]`; motion
+    values given as `None` are then taken from its header. Runs with the GIL released.
+
+    Raises `ArgumentError` for a value out of range or not finite (`mach` outside (0, 0.7),
+    `k` outside (0, 2], ...), an unknown `aero` or `"theodorsen"`, a missing motion value or
+    a `compare` file that is not a measured frame; `FileNotFoundError` for a missing
+    `compare` file.
+    """

@@ -48,3 +48,26 @@ def test_fig8_plot(fig8, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     exec(compile(plot, "README.md (Fig. 8, plot)", "exec"), dict(ns))
     assert (tmp_path / "fig8.png").stat().st_size > 10_000
+
+
+def test_pitching_example(monkeypatch):
+    repo_root = README.parents[1]
+    frame = repo_root.parent / "shared" / "data" / "mcalister1982" / "frame_10208.csv"
+    if not frame.is_file():
+        pytest.skip(f"measured frame {frame} is missing (shared/ next to the repository)")
+    import contextlib
+    import io
+
+    section = README.read_text().split("## Example: a dynamic-stall loop", 1)[1]
+    section = section.split("\n## ", 1)[0]
+    blocks = re.findall(r"```python\n(.*?)```", section, flags=re.S)
+    assert len(blocks) == 1
+    monkeypatch.chdir(repo_root)
+    ns: dict = {}
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        exec(compile(blocks[0], "README.md (pitching)", "exec"), ns)
+    assert out.getvalue().startswith("True ")
+    assert "RMS error Cl" in out.getvalue()
+    assert ns["cl"].shape == ns["alpha"].shape and ns["cl"].dtype.name == "float64"
+    assert ns["run"].summary["mach"] == 0.3
