@@ -3,6 +3,7 @@
 use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand};
 use serde_json::json;
+use stallflutter::aero::FlowPhase;
 use stallflutter::integrate::Simulation;
 use stallflutter::sweep::{speed_range, BranchKind, SweepOptions};
 use stallflutter::{AeroKind, Case, Model};
@@ -461,14 +462,7 @@ fn write_outputs(dir: &Path, sim: &Simulation, summary: &serde_json::Value) -> R
             }
             rec.push(format!("{v:.10e}"));
         }
-        rec.push(
-            match ts.phase[i] {
-                0 => "attached",
-                1 => "vortex-shedding",
-                _ => "reattachment",
-            }
-            .to_string(),
-        );
+        rec.push(FlowPhase::from_code(ts.phase[i]).as_str().to_string());
         w.write_record(&rec)?;
     }
     w.flush()?;

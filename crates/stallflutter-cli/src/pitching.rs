@@ -257,47 +257,11 @@ fn write_outputs(
     let path = dir.join("cycle.csv");
     let mut w =
         csv::Writer::from_path(&path).with_context(|| format!("writing {}", path.display()))?;
-    w.write_record([
-        "phase_deg",
-        "t_s",
-        "pitch_deg",
-        "alpha_deg",
-        "q",
-        "cn",
-        "ct",
-        "cl",
-        "cd",
-        "cm",
-        "cm_axis",
-        "cn_prime",
-        "f_a",
-        "flow_phase",
-    ])?;
+    w.write_record(stallflutter::driver::CYCLE_COLUMNS)?;
     for s in &cycle.samples {
-        let row = [
-            s.phase_deg,
-            s.t_s,
-            s.pitch_deg,
-            s.alpha_deg,
-            s.q,
-            s.cn,
-            s.ct,
-            s.cl,
-            s.cd,
-            s.cm,
-            s.cm_axis,
-            s.cn_prime,
-            s.f_a,
-        ];
+        let row = s.values();
         let mut rec: Vec<String> = row.iter().map(|v| format!("{v:.10e}")).collect();
-        rec.push(
-            match s.flow_phase.code() {
-                0 => "attached",
-                1 => "vortex-shedding",
-                _ => "reattachment",
-            }
-            .to_string(),
-        );
+        rec.push(s.flow_phase.as_str().to_string());
         w.write_record(&rec)?;
     }
     w.flush()?;

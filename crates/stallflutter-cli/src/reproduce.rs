@@ -83,26 +83,7 @@ pub fn write_bifurcation_csv(path: &Path, rows: &[SweepPoint]) -> Result<()> {
             ]
         })
         .collect();
-    write_csv(
-        path,
-        &[
-            "preset_deg",
-            "speed_m_s",
-            "branch",
-            "pitch_max_deg",
-            "pitch_min_deg",
-            "plunge_max_mm",
-            "plunge_min_mm",
-            "frequency_hz",
-            "response",
-            "pitch_mean_deg",
-            "plunge_mean_mm",
-            "incidence_max_deg",
-            "vortex_incidence_deg",
-            "reattachment_incidence_deg",
-        ],
-        &data,
-    )
+    write_csv(path, &stallflutter::sweep::BIFURCATION_COLUMNS, &data)
 }
 
 const BRANCH_STYLE: [(BranchKind, Mark, usize); 3] = [

@@ -175,6 +175,25 @@ impl DriverOptions {
     }
 }
 
+/// Column names of a cycle (`cycle.csv` of `stallflutter pitching --out`): the fields of
+/// [`CycleSample`] in order, units in the names where they have one.
+pub const CYCLE_COLUMNS: [&str; 14] = [
+    "phase_deg",
+    "t_s",
+    "pitch_deg",
+    "alpha_deg",
+    "q",
+    "cn",
+    "ct",
+    "cl",
+    "cd",
+    "cm",
+    "cm_axis",
+    "cn_prime",
+    "f_a",
+    "flow_phase",
+];
+
 /// One sample of the cycle.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct CycleSample {
@@ -206,6 +225,27 @@ pub struct CycleSample {
     pub f_a: f64,
     /// Flow phase of the model.
     pub flow_phase: FlowPhase,
+}
+
+impl CycleSample {
+    /// The numeric fields in the order of [`CYCLE_COLUMNS`] (all but the flow phase).
+    pub fn values(&self) -> [f64; 13] {
+        [
+            self.phase_deg,
+            self.t_s,
+            self.pitch_deg,
+            self.alpha_deg,
+            self.q,
+            self.cn,
+            self.ct,
+            self.cl,
+            self.cd,
+            self.cm,
+            self.cm_axis,
+            self.cn_prime,
+            self.f_a,
+        ]
+    }
 }
 
 /// Extremes and means over the converged cycle.

@@ -42,6 +42,25 @@ impl BranchKind {
     }
 }
 
+/// Column names of `bifurcation.csv` (`stallflutter sweep --out`, `reproduce`): the fields of
+/// [`SweepPoint`] in order.
+pub const BIFURCATION_COLUMNS: [&str; 14] = [
+    "preset_deg",
+    "speed_m_s",
+    "branch",
+    "pitch_max_deg",
+    "pitch_min_deg",
+    "plunge_max_mm",
+    "plunge_min_mm",
+    "frequency_hz",
+    "response",
+    "pitch_mean_deg",
+    "plunge_mean_mm",
+    "incidence_max_deg",
+    "vortex_incidence_deg",
+    "reattachment_incidence_deg",
+];
+
 /// One point of a bifurcation diagram (settled-window statistics).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SweepPoint {

@@ -58,6 +58,24 @@ pub enum FlowPhase {
 }
 
 impl FlowPhase {
+    /// Name used in CSV files: `attached`, `vortex-shedding`, `reattachment`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            FlowPhase::Attached => "attached",
+            FlowPhase::VortexShedding => "vortex-shedding",
+            FlowPhase::Reattachment => "reattachment",
+        }
+    }
+
+    /// The phase of an integer [`FlowPhase::code`].
+    pub fn from_code(code: u8) -> Self {
+        match code {
+            0 => FlowPhase::Attached,
+            1 => FlowPhase::VortexShedding,
+            _ => FlowPhase::Reattachment,
+        }
+    }
+
     /// Integer code used in time-series files: 0 attached, 1 vortex shedding, 2 reattachment.
     pub fn code(self) -> u8 {
         match self {
