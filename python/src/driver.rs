@@ -28,22 +28,7 @@ pub(crate) const NACA0012_M03_TOML: &str = include_str!("../../cases/naca0012-m0
 
 /// Names of the cycle's columns, in the column order of the CLI's `cycle.csv`
 /// (`pitching --out`): the fields of the library's `CycleSample`.
-pub(crate) const PITCHING_FIELDS: [&str; 14] = [
-    "phase_deg",
-    "t_s",
-    "pitch_deg",
-    "alpha_deg",
-    "q",
-    "cn",
-    "ct",
-    "cl",
-    "cd",
-    "cm",
-    "cm_axis",
-    "cn_prime",
-    "f_a",
-    "flow_phase",
-];
+pub(crate) const PITCHING_FIELDS: [&str; 14] = stallflutter::driver::CYCLE_COLUMNS;
 
 /// The shipped NACA 0012 M = 0.3 case, parsed.
 pub(crate) fn naca0012_m03() -> Case {

@@ -20,24 +20,27 @@ use stallflutter::{AeroKind, Case};
 /// `bifurcation.csv` (`sweep --out`; the first nine are the keys of a point of
 /// `stallflutter sweep --json`), then the peak-to-peak amplitudes of the library's
 /// `SweepPoint::pitch_pp_deg` / `plunge_pp_mm`.
-pub(crate) const SWEEP_FIELDS: [&str; 16] = [
-    "preset_deg",
-    "speed_m_s",
-    "branch",
-    "pitch_max_deg",
-    "pitch_min_deg",
-    "plunge_max_mm",
-    "plunge_min_mm",
-    "frequency_hz",
-    "response",
-    "pitch_mean_deg",
-    "plunge_mean_mm",
-    "incidence_max_deg",
-    "vortex_incidence_deg",
-    "reattachment_incidence_deg",
-    "pitch_pp_deg",
-    "plunge_pp_mm",
-];
+pub(crate) const SWEEP_FIELDS: [&str; 16] = {
+    let b = stallflutter::sweep::BIFURCATION_COLUMNS;
+    [
+        b[0],
+        b[1],
+        b[2],
+        b[3],
+        b[4],
+        b[5],
+        b[6],
+        b[7],
+        b[8],
+        b[9],
+        b[10],
+        b[11],
+        b[12],
+        b[13],
+        "pitch_pp_deg",
+        "plunge_pp_mm",
+    ]
+};
 
 /// One point as the CLI's `sweep --json` prints it (the same fields, built the same way).
 #[derive(Serialize)]
