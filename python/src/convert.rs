@@ -2,6 +2,7 @@
 
 use crate::errors::{argument, case_err, run_err};
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
 use serde::Serialize;
 use stallflutter::{AeroKind, Case, Model};
 
@@ -72,4 +73,17 @@ pub(crate) fn airspeed(
             "give speed_m_s or reduced_velocity".into(),
         )),
     }
+}
+
+/// The attributes `names` of `obj` as a dict `{name: value}`, in that order (the `series()`
+/// of the result classes).
+pub(crate) fn attrs_dict<'py>(
+    obj: &Bound<'py, PyAny>,
+    names: &[&str],
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(obj.py());
+    for name in names {
+        d.set_item(*name, obj.getattr(*name)?)?;
+    }
+    Ok(d)
 }

@@ -251,11 +251,7 @@ impl PyPitching {
     /// The cycle as a dict `{name: array}` in the order of `stallflutter.PITCHING_FIELDS`
     /// (e.g. for `pandas.DataFrame(result.series())`).
     fn series<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyDict>> {
-        let d = PyDict::new(slf.py());
-        for name in PITCHING_FIELDS {
-            d.set_item(name, slf.getattr(name)?)?;
-        }
-        Ok(d)
+        crate::convert::attrs_dict(slf.as_any(), &PITCHING_FIELDS)
     }
 
     /// Number of samples (`steps_per_cycle + 1`).

@@ -121,11 +121,7 @@ impl PySimulation {
     /// The time series as a dict `{name: array}` in the order of `stallflutter.SERIES_FIELDS`
     /// (e.g. for `pandas.DataFrame(sim.series())`).
     fn series<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyDict>> {
-        let d = PyDict::new(slf.py());
-        for name in SERIES_FIELDS {
-            d.set_item(name, slf.getattr(name)?)?;
-        }
-        Ok(d)
+        crate::convert::attrs_dict(slf.as_any(), &SERIES_FIELDS)
     }
 
     /// Number of stored samples.

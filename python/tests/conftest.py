@@ -48,3 +48,50 @@ def cli_json(cli_bin: Path) -> Callable[..., Any]:
         return json.loads(out.stdout)
 
     return run
+
+
+def assert_gil_released(call: Callable[[float], object], size: float, limit: float) -> None:
+    """Check that `call(size)` releases the GIL: a counting thread keeps running meanwhile.
+
+    `size` (e.g. a simulated duration) is doubled until one call takes at least 0.3 s or
+    reaches `limit`. Holding the GIL, the counter could only move during a switch interval or
+    two (5 ms each) around the call's entry and exit, ~3 % of the call; released, it runs for
+    the whole call, so it must advance by more than a quarter of its free-running rate.
+    """
+    import threading
+    import time
+
+    counter = 0
+    stop = threading.Event()
+
+    def count() -> None:
+        nonlocal counter
+        while not stop.is_set():
+            counter += 1
+
+    counting = threading.Thread(target=count, daemon=True)
+    counting.start()
+    try:
+        # The counter's free-running rate, measured while this thread sleeps (GIL released).
+        time.sleep(0.05)
+        c0, t0 = counter, time.perf_counter()
+        time.sleep(0.2)
+        rate = (counter - c0) / (time.perf_counter() - t0)
+        while True:
+            before, t_start = counter, time.perf_counter()
+            call(size)
+            after, elapsed = counter, time.perf_counter() - t_start
+            if elapsed >= 0.3 or size >= limit:
+                break
+            size *= 2
+    finally:
+        stop.set()
+        counting.join()
+    assert elapsed >= 0.3
+    assert after - before > 0.25 * rate * elapsed, (after - before, rate, elapsed)
+
+
+@pytest.fixture(scope="session")
+def gil_released() -> Callable[[Callable[[float], object], float, float], None]:
+    """`gil_released(call, size, limit)`: see `assert_gil_released`."""
+    return assert_gil_released

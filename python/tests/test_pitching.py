@@ -7,7 +7,6 @@ import csv
 import math
 import subprocess
 import threading
-import time
 from pathlib import Path
 
 import numpy as np
@@ -339,38 +338,9 @@ def test_binary_compare_file(tmp_path):
 # --- the GIL ---------------------------------------------------------------------------------
 
 
-def test_counter_advances_during_pitching():
-    counter = 0
-    stop = threading.Event()
-
-    def count() -> None:
-        nonlocal counter
-        while not stop.is_set():
-            counter += 1
-
-    counting = threading.Thread(target=count, daemon=True)
-    counting.start()
-    try:
-        time.sleep(0.05)
-        c0, t0 = counter, time.perf_counter()
-        time.sleep(0.2)
-        rate = (counter - c0) / (time.perf_counter() - t0)
-        # Grow the run (steps per cycle; at least 3 cycles) until it takes at least 0.3 s.
-        steps = 20_000
-        while True:
-            before, t_start = counter, time.perf_counter()
-            sf.pitching(**MOTION, steps_per_cycle=steps)
-            after, elapsed = counter, time.perf_counter() - t_start
-            if elapsed >= 0.3 or steps >= 10_000_000:
-                break
-            steps *= 2
-    finally:
-        stop.set()
-        counting.join()
-    assert elapsed >= 0.3
-    # Holding the GIL, the counter could only move during a switch interval or two around the
-    # call; released, it runs for the whole call.
-    assert after - before > 0.25 * rate * elapsed, (after - before, rate, elapsed)
+def test_counter_advances_during_pitching(gil_released):
+    # Grow the run (steps per cycle; at least 3 cycles) until it takes at least 0.3 s.
+    gil_released(lambda n: sf.pitching(**MOTION, steps_per_cycle=int(n)), 20_000, 10_000_000)
 
 
 def test_threads_run_pitching_concurrently():
