@@ -1,6 +1,7 @@
 //! Journal-style figures (SVG and PNG) with a bundled font (DejaVu Sans): no system libraries.
 
 use anyhow::{anyhow, Result};
+use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;
@@ -122,18 +123,32 @@ fn bounds(p: &Panel) -> (f64, f64, f64, f64) {
     (x0, x1, y0, y1)
 }
 
+/// Titled axes over `x` × `y` with room for the tick labels (`y_labels` pixels on the left).
+fn axes<'a, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    title: &str,
+    x: std::ops::Range<f64>,
+    y: std::ops::Range<f64>,
+    y_labels: u32,
+) -> Result<ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>>
+where
+    DB::ErrorType: 'static,
+{
+    ChartBuilder::on(area)
+        .caption(title, ("sans-serif", 18))
+        .margin(12)
+        .x_label_area_size(42)
+        .y_label_area_size(y_labels)
+        .build_cartesian_2d(x, y)
+        .map_err(|e| anyhow!("plot: {e:?}"))
+}
+
 fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Panel) -> Result<()>
 where
     DB::ErrorType: 'static,
 {
     let (x0, x1, y0, y1) = bounds(p);
-    let mut chart = ChartBuilder::on(area)
-        .caption(&p.title, ("sans-serif", 18))
-        .margin(12)
-        .x_label_area_size(42)
-        .y_label_area_size(62)
-        .build_cartesian_2d(x0..x1, y0..y1)
-        .map_err(|e| anyhow!("plot: {e:?}"))?;
+    let mut chart = axes(area, &p.title, x0..x1, y0..y1, 62)?;
     chart
         .configure_mesh()
         .x_desc(&p.xlabel)
@@ -383,13 +398,7 @@ where
     };
     let (x0, x1) = (half(x, 0).0, half(x, x.len() - 1).1);
     let (y0, y1) = (half(y, 0).0, half(y, y.len() - 1).1);
-    let mut chart = ChartBuilder::on(&main)
-        .caption(title, ("sans-serif", 18))
-        .margin(12)
-        .x_label_area_size(42)
-        .y_label_area_size(56)
-        .build_cartesian_2d(x0..x1, y0..y1)
-        .map_err(|e| anyhow!("plot: {e:?}"))?;
+    let mut chart = axes(&main, title, x0..x1, y0..y1, 56)?;
     chart
         .configure_mesh()
         .disable_mesh()
