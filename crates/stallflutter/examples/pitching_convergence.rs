@@ -1,8 +1,25 @@
-//! Study: step and cycle convergence of the pitching driver on the NASA TM-84245 conditions.
+//! Study: the step policy of the pitching driver (docs/model.md §10, docs/validation.md).
 //!
 //! `cargo run --release -p stallflutter --example pitching_convergence`
-use stallflutter::driver::{DriverOptions, PitchingMotion};
+//!
+//! For the six NASA TM-84245 conditions and a few harder motions, the converged cycle with
+//! the automatic step (for several values of `step_fraction`) is compared at equal phases with
+//! the cycle at a 10x finer step: the largest differences in Cl and Cm over the cycle must be
+//! below 1e-3 (the accuracy rule of the step policy).
+use stallflutter::driver::{DriverOptions, PitchingCycle, PitchingMotion};
 use stallflutter::{Case, Model};
+
+fn max_diff(c: &PitchingCycle, fine: &PitchingCycle) -> (f64, f64) {
+    let r = fine.steps_per_cycle / c.steps_per_cycle;
+    let mut dl: f64 = 0.0;
+    let mut dm: f64 = 0.0;
+    for (j, s) in c.samples.iter().enumerate() {
+        let f = &fine.samples[j * r];
+        dl = dl.max((s.cl - f.cl).abs());
+        dm = dm.max((s.cm - f.cm).abs());
+    }
+    (dl, dm)
+}
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let text = std::fs::read_to_string(concat!(
@@ -10,43 +27,52 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "/../../cases/naca0012-m03.toml"
     ))?;
     let model = Model::new(&Case::from_toml_str(&text)?)?;
-    // (mach, k, mean, amplitude) of the six shipped frames.
-    let frames = [
+    // (name, mach, k, mean, amplitude): the six shipped frames, then harder motions.
+    let motions = [
         ("7021", 0.299, 0.100, 9.00, 4.90),
         ("7110", 0.301, 0.100, 8.00, 4.90),
         ("9221", 0.302, 0.010, 9.90, 9.90),
         ("10022", 0.301, 0.098, 12.00, 9.90),
         ("10108", 0.296, 0.125, 11.90, 7.90),
         ("10208", 0.300, 0.099, 10.00, 4.90),
+        ("k0.05", 0.3, 0.05, 12.0, 10.0),
+        ("k0.2", 0.3, 0.2, 12.0, 10.0),
+        ("k0.5", 0.3, 0.5, 10.0, 8.0),
+        ("M0.1", 0.1, 0.1, 12.0, 10.0),
+        ("a20", 0.3, 0.1, 15.0, 20.0),
     ];
-    println!("frame  ds(semichords)  steps  cycles  converged  diff  cl_max  cl_min  cm_min  cd_max  time_ms");
-    for (name, mach, k, mean, amp) in frames {
+    let args: Vec<String> = std::env::args().collect();
+    let fractions: Vec<f64> = if args.len() > 1 {
+        args[1..].iter().map(|a| a.parse().unwrap_or(0.25)).collect()
+    } else {
+        vec![1.0, 0.5, 0.25]
+    };
+    println!("| motion | step_fraction | steps/cycle | cycles | max dCl | max dCm | Cl_max | Cm_min | ms |");
+    println!("|---|---|---|---|---|---|---|---|---|");
+    for (name, mach, k, mean, amp) in motions {
         let motion = PitchingMotion {
             mean_deg: mean,
             amplitude_deg: amp,
             reduced_frequency: k,
             axis: 0.25,
         };
-        for ds in [0.16, 0.08, 0.04, 0.02, 0.01, 0.005] {
+        for &fr in &fractions {
             let opt = DriverOptions {
-                step_semichords: ds,
-                min_steps_per_cycle: 16,
+                step_fraction: fr,
                 ..DriverOptions::default()
             };
             let t0 = std::time::Instant::now();
             let c = model.pitching(mach, &motion, &opt)?;
             let ms = t0.elapsed().as_secs_f64() * 1e3;
-            let s = &c.summary;
+            let fine_opt = DriverOptions {
+                steps_per_cycle: Some(10 * c.steps_per_cycle),
+                ..DriverOptions::default()
+            };
+            let f = model.pitching(mach, &motion, &fine_opt)?;
+            let (dl, dm) = max_diff(&c, &f);
             println!(
-                "{name:>6} {ds:>6} {:>7} {:>4} {:>5} {:.2e} {:.5} {:.5} {:.5} {:.5} {ms:.1}",
-                c.steps_per_cycle,
-                c.cycles,
-                c.converged,
-                c.cycle_difference,
-                s.cl_max,
-                s.cl_min,
-                s.cm_min,
-                s.cd_max
+                "| {name} | {fr} | {} | {} | {dl:.2e} | {dm:.2e} | {:.5} | {:.5} | {ms:.1} |",
+                c.steps_per_cycle, c.cycles, c.summary.cl_max, c.summary.cm_min
             );
         }
     }

@@ -481,10 +481,14 @@ pub struct SimulationCase {
     /// Duration (s).
     #[serde(default = "d_dur")]
     pub duration_s: f64,
-    /// Time step (s).
+    /// Integration step (s).
     #[serde(default = "d_dt")]
     pub dt_s: f64,
-    /// Store every n-th step.
+    /// Interval of the output samples (s): the time series and the summary (from the
+    /// integrator's dense output, independent of `dt_s`).
+    #[serde(default = "d_sample_dt")]
+    pub sample_dt_s: f64,
+    /// Store every n-th sample.
     #[serde(default = "d_every")]
     pub output_every: usize,
     /// Fraction of the run, at its end, used for the summary.
@@ -499,6 +503,9 @@ fn d_dur() -> f64 {
     20.0
 }
 fn d_dt() -> f64 {
+    crate::integrate::DEFAULT_DT
+}
+fn d_sample_dt() -> f64 {
     1e-3
 }
 fn d_every() -> usize {
@@ -513,6 +520,7 @@ impl Default for SimulationCase {
         Self {
             duration_s: d_dur(),
             dt_s: d_dt(),
+            sample_dt_s: d_sample_dt(),
             output_every: d_every(),
             settle_fraction: d_settle(),
             initial: InitialCase::default(),
@@ -653,6 +661,13 @@ impl Case {
             return Err(Error::invalid(
                 "simulation.dt_s",
                 "more than 1e8 steps requested; increase dt_s or reduce duration_s",
+            ));
+        }
+        check_positive("simulation.sample_dt_s", sim.sample_dt_s)?;
+        if sim.duration_s / sim.sample_dt_s > 1e8 {
+            return Err(Error::invalid(
+                "simulation.sample_dt_s",
+                "more than 1e8 samples requested; increase sample_dt_s or reduce duration_s",
             ));
         }
         if sim.output_every == 0 {

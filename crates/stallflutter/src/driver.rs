@@ -52,7 +52,7 @@
 
 use crate::aero::{AeroInput, AeroModel, Branch, FlowPhase, MAX_AERO_STATES};
 use crate::error::check_finite;
-use crate::integrate::{etdrk4_step, Coef, Stage};
+use crate::integrate::{ExpStepper, Hybrid, Scheme, Slaving, StepStats, MAX_SYSTEM_GUARDS};
 use crate::{Error, Result};
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -106,16 +106,40 @@ impl PitchingMotion {
     }
 }
 
+/// How long a driver run lasts.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(tag = "until", rename_all = "kebab-case")]
+pub enum RunLength {
+    /// Until the last two cycles agree within [`DriverOptions::tolerance`] (at least
+    /// [`DriverOptions::min_cycles`], at most [`DriverOptions::max_cycles`] cycles).
+    Converged,
+    /// Exactly this many cycles (>= 2, <= 10000).
+    Cycles {
+        /// Number of cycles.
+        cycles: usize,
+    },
+    /// This much simulated time (s), at least two periods; the last complete cycle is
+    /// reported.
+    Duration {
+        /// Simulated time (s).
+        seconds: f64,
+    },
+}
+
 /// Settings of a driver run.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct DriverOptions {
-    /// Steps per cycle; `None` = automatic: `max(min_steps_per_cycle, ceil(2 pi / (k ds)))`
-    /// with `ds` = [`DriverOptions::step_semichords`].
+    /// Steps per cycle (also the samples per cycle of the output); `None` = automatic, see
+    /// [`DriverOptions::steps_for`].
     pub steps_per_cycle: Option<usize>,
-    /// Target step in semichords travelled for the automatic choice (default 0.01; see
-    /// `docs/validation.md` for the step-convergence measurement).
-    pub step_semichords: f64,
-    /// Smallest automatic number of steps per cycle (default 1000).
+    /// Automatic step: the step is at most this fraction of the model's shortest resolved time
+    /// constant ([`AeroModel::resolved_time_scale`]; 1 semichord of travel for the default
+    /// Beddoes–Leishman set). Default 0.25, from the accuracy rule of `docs/model.md` §10.
+    pub step_fraction: f64,
+    /// Automatic step: the incidence changes by at most this much per step (deg), i.e. at least
+    /// `2 pi amplitude / max_alpha_step` steps per cycle. Default 0.25 deg.
+    pub max_alpha_step_deg: f64,
+    /// Automatic step: at least this many steps per cycle (default 128).
     pub min_steps_per_cycle: usize,
     /// Cycles always run before testing convergence (>= 2; default 3).
     pub min_cycles: usize,
@@ -124,31 +148,49 @@ pub struct DriverOptions {
     /// Converged when `max |C_j - C_{j-1}|` over the cycle's samples of `Cn`, `Cm` and `Cl` is
     /// below this (default 1e-6).
     pub tolerance: f64,
+    /// How long to run (default: until converged).
+    pub run: RunLength,
 }
 
 impl Default for DriverOptions {
     fn default() -> Self {
         Self {
             steps_per_cycle: None,
-            step_semichords: 0.01,
-            min_steps_per_cycle: 1000,
+            step_fraction: 0.25,
+            max_alpha_step_deg: 0.25,
+            min_steps_per_cycle: 128,
             min_cycles: 3,
             max_cycles: 60,
             tolerance: 1e-6,
+            run: RunLength::Converged,
         }
     }
 }
 
 impl DriverOptions {
-    /// Steps per cycle for reduced frequency `k`.
-    pub fn steps_for(&self, k: f64) -> usize {
-        match self.steps_per_cycle {
-            Some(n) => n,
-            None => {
-                let n = (2.0 * PI / (k * self.step_semichords)).ceil();
-                (n.min(1e7) as usize).max(self.min_steps_per_cycle)
-            }
+    /// Steps per cycle for `motion` with the model `aero` on a chord of `chord` (m): the
+    /// explicit [`DriverOptions::steps_per_cycle`], or the automatic policy
+    ///
+    /// ```text
+    /// N = max(min_steps_per_cycle,
+    ///         ceil(T / (step_fraction * tau_min)),       (model: resolve the fastest lag)
+    ///         ceil(2 pi theta_1 / max_alpha_step))       (motion: incidence change per step)
+    /// ```
+    ///
+    /// with `T` the period and `tau_min` the model's shortest non-stiff time constant (the
+    /// stiff ones are integrated exactly); at most 1e7.
+    pub fn steps_for<A: AeroModel>(&self, aero: &A, chord: f64, motion: &PitchingMotion) -> usize {
+        if let Some(n) = self.steps_per_cycle {
+            return n;
         }
+        let omega = 2.0 * motion.reduced_frequency * aero.speed() / chord;
+        let period = 2.0 * PI / omega;
+        let model = aero
+            .resolved_time_scale()
+            .map_or(0.0, |tau| (period / (self.step_fraction * tau)).ceil());
+        let amp = (2.0 * PI * motion.amplitude_deg / self.max_alpha_step_deg).ceil();
+        let n = model.max(amp).max(self.min_steps_per_cycle as f64);
+        n.min(1e7) as usize
     }
 
     fn validate(&self) -> Result<()> {
@@ -160,7 +202,14 @@ impl DriverOptions {
                 ));
             }
         }
-        crate::error::check_positive("driver.step_semichords", self.step_semichords)?;
+        crate::error::check_positive("driver.step_fraction", self.step_fraction)?;
+        crate::error::check_positive("driver.max_alpha_step_deg", self.max_alpha_step_deg)?;
+        if !(16..=10_000_000).contains(&self.min_steps_per_cycle) {
+            return Err(Error::invalid(
+                "driver.min_steps_per_cycle",
+                "must be in [16, 1e7]",
+            ));
+        }
         crate::error::check_positive("driver.tolerance", self.tolerance)?;
         if self.min_cycles < 2 {
             return Err(Error::invalid("driver.min_cycles", "must be >= 2"));
@@ -171,10 +220,23 @@ impl DriverOptions {
                 "must be >= min_cycles and <= 10000",
             ));
         }
+        match self.run {
+            RunLength::Converged => {}
+            RunLength::Cycles { cycles } => {
+                if !(2..=10_000).contains(&cycles) {
+                    return Err(Error::invalid(
+                        "driver.run.cycles",
+                        format!("must be in [2, 10000], got {cycles}"),
+                    ));
+                }
+            }
+            RunLength::Duration { seconds } => {
+                crate::error::check_positive("driver.run.seconds", seconds)?;
+            }
+        }
         Ok(())
     }
 }
-
 /// Column names of a cycle (`cycle.csv` of `stallflutter pitching --out`): the fields of
 /// [`CycleSample`] in order, units in the names where they have one.
 pub const CYCLE_COLUMNS: [&str; 14] = [
@@ -300,6 +362,9 @@ pub struct PitchingCycle {
     pub summary: CycleSummary,
     /// The last cycle, `steps_per_cycle + 1` samples from phase -90 to 270 deg (closed loop).
     pub samples: Vec<CycleSample>,
+    /// Work done by the integrator over the whole run.
+    #[serde(skip)]
+    pub work: StepStats,
 }
 
 /// The prescribed motion prepared for one airspeed and chord.
@@ -332,6 +397,12 @@ impl Kinematics {
         self.omega
     }
 
+    /// Rate of the dimensionless pitch rate, `q' = theta'' c / U` (1/s), at time `t` (s).
+    pub fn q_dot(&self, t: f64) -> f64 {
+        let s = self.phase(t).sin();
+        -self.theta1 * self.omega * self.omega * s * self.chord / self.speed
+    }
+
     /// Phase `phi = omega t - pi/2` (rad) at time `t` (s).
     pub fn phase(&self, t: f64) -> f64 {
         self.omega * t - 0.5 * PI
@@ -358,52 +429,88 @@ impl Kinematics {
     }
 }
 
-type AeroVec = [f64; MAX_AERO_STATES];
-
-struct Stepper<'a, A: AeroModel> {
+/// The aerodynamic model under the prescribed motion, as a [`Hybrid`] system (time enters
+/// through the motion).
+struct Prescribed<'a, A: AeroModel> {
     aero: &'a A,
-    n: usize,
-    h: f64,
-    l: AeroVec,
-    coef: [Coef; MAX_AERO_STATES],
+    kin: Kinematics,
+    slaved: Slaving,
 }
 
-impl<'a, A: AeroModel> Stepper<'a, A> {
-    fn new(aero: &'a A, h: f64, mode: &A::Mode) -> Self {
-        let mut s = Self {
-            aero,
-            n: aero.n_states(),
-            h,
-            l: [0.0; MAX_AERO_STATES],
-            coef: [Coef::default(); MAX_AERO_STATES],
-        };
-        s.set_mode(mode, true);
-        s
+impl<A: AeroModel> Hybrid<MAX_AERO_STATES> for Prescribed<'_, A> {
+    type Mode = A::Mode;
+    type Eval = AeroInput;
+
+    fn dim(&self) -> usize {
+        self.aero.n_states()
     }
 
-    fn set_mode(&mut self, mode: &A::Mode, all: bool) {
-        let mut l = [0.0; MAX_AERO_STATES];
-        self.aero.stiff_diagonal(mode, &mut l);
-        for i in 0..self.n {
-            if all || l[i] != self.l[i] {
-                self.coef[i] = Coef::new(l[i], self.h);
-            }
-        }
-        self.l = l;
+    fn diagonal(&self, mode: &A::Mode, l: &mut [f64; MAX_AERO_STATES]) {
+        self.aero.stiff_diagonal(mode, l);
     }
 
     #[inline]
-    fn nonlinear(&self, x: &AeroVec, input: &AeroInput, mode: &A::Mode, out: &mut AeroVec) {
-        self.aero
-            .derivatives(x, input, mode, Branch::AsWritten, out);
-        for i in 0..self.n {
-            out[i] -= self.l[i] * x[i];
-        }
+    fn advance_mode(&self, mode: &A::Mode, elapsed: f64) -> A::Mode {
+        self.aero.advance(mode, elapsed)
+    }
+
+    #[inline]
+    fn rhs(
+        &self,
+        t: f64,
+        x: &[f64; MAX_AERO_STATES],
+        mode: &A::Mode,
+        dx: &mut [f64; MAX_AERO_STATES],
+    ) -> AeroInput {
+        let (_, inp) = self.kin.at(t);
+        self.aero.derivatives(x, &inp, mode, Branch::AsWritten, dx);
+        inp
+    }
+
+    fn guards(
+        &self,
+        _t: f64,
+        x: &[f64; MAX_AERO_STATES],
+        inp: &AeroInput,
+        mode: &A::Mode,
+        g: &mut [f64; MAX_SYSTEM_GUARDS],
+    ) -> usize {
+        self.aero.guards(x, inp, mode, g)
+    }
+
+    fn update_mode(
+        &self,
+        _t: f64,
+        x: &[f64; MAX_AERO_STATES],
+        inp: &AeroInput,
+        mode: &mut A::Mode,
+        elapsed: f64,
+    ) -> bool {
+        self.aero.update_mode(x, inp, mode, elapsed)
+    }
+
+    #[inline]
+    fn offset(&self, t: f64, _x: &[f64; MAX_AERO_STATES], s: &mut [f64; MAX_AERO_STATES]) -> bool {
+        let (_, inp) = self.kin.at(t);
+        self.slaved.fill(inp.alpha, inp.q, s)
+    }
+
+    #[inline]
+    fn offset_rate(
+        &self,
+        t: f64,
+        _x: &[f64; MAX_AERO_STATES],
+        _dx: &[f64; MAX_AERO_STATES],
+        inp: &AeroInput,
+        sd: &mut [f64; MAX_AERO_STATES],
+    ) {
+        self.slaved.fill(inp.alpha_dot, self.kin.q_dot(t), sd);
     }
 }
 
 /// Run the pitching motion with the aerodynamic model `aero` (prepared for its airspeed) on a
-/// section of chord `chord` (m) until the cycle converges or `opt.max_cycles` is reached.
+/// section of chord `chord` (m) for the run length of `opt` (by default until the cycle
+/// converges or `opt.max_cycles` is reached).
 ///
 /// Not converging is not an error: check [`PitchingCycle::converged`].
 pub fn run_pitching<A: AeroModel>(
@@ -418,24 +525,38 @@ pub fn run_pitching<A: AeroModel>(
     let speed = aero.speed();
     crate::error::check_positive("speed", speed)?;
     let kin = Kinematics::new(motion, speed, chord);
-    let nsteps = opt.steps_for(motion.reduced_frequency);
+    let nsteps = opt.steps_for(aero, chord, motion);
     let period = 2.0 * PI / kin.omega();
     let h = period / nsteps as f64;
-    let n = aero.n_states();
+    let (max_cycles, min_cycles, tail) = match opt.run {
+        RunLength::Converged => (opt.max_cycles, opt.min_cycles, None),
+        RunLength::Cycles { cycles } => (cycles, cycles, None),
+        RunLength::Duration { seconds } => {
+            let c = (seconds / period + 1e-9).floor();
+            if c < 2.0 || c > 1e6 {
+                return Err(Error::invalid(
+                    "driver.run.seconds",
+                    format!(
+                        "must hold 2 to 1e6 periods of {period:.4e} s, got {seconds} s"
+                    ),
+                ));
+            }
+            (c as usize, c as usize, Some(seconds))
+        }
+    };
 
-    let mut x: AeroVec = [0.0; MAX_AERO_STATES];
+    let mut x = [0.0; MAX_AERO_STATES];
     let (_, in0) = kin.at(0.0);
-    let mut mode = aero.steady(in0.alpha, &mut x);
-    let mut st = Stepper::new(aero, h, &mode);
-    let mut n1 = [0.0; MAX_AERO_STATES];
-    // Settle the mode at t = 0 with the true alpha' (the sign test needs it).
-    if aero.update_mode(&x, &in0, &mut mode, 0.0) {
-        st.set_mode(&mode, false);
-    }
-    st.nonlinear(&x, &in0, &mode, &mut n1);
+    let mode = aero.steady(in0.alpha, &mut x);
+    let sys = Prescribed {
+        aero,
+        kin,
+        slaved: Slaving::of(aero, 0),
+    };
+    let mut st = ExpStepper::new(sys, h, Scheme::Etdrk4, 0.0, x, mode);
 
     // `t` is the global time (s) for the motion; `i` the index within the cycle.
-    let sample = |x: &AeroVec, mode: &A::Mode, i: usize, t: f64| -> CycleSample {
+    let sample = |x: &[f64; MAX_AERO_STATES], mode: &A::Mode, i: usize, t: f64| -> CycleSample {
         let (th, inp) = kin.at(t);
         let ld = aero.loads(x, inp.alpha, inp.q, mode, Branch::AsWritten);
         let d = aero.diagnostics(x, &inp, mode);
@@ -460,45 +581,52 @@ pub fn run_pitching<A: AeroModel>(
 
     let mut prev: Vec<CycleSample> = Vec::new();
     let mut cur: Vec<CycleSample> = Vec::with_capacity(nsteps + 1);
+    let mut first = sample(st.state(), st.mode(), 0, 0.0);
     let mut cycles = 0;
     let mut diff = f64::INFINITY;
-    let mut step_index: u64 = 0;
+    let n = aero.n_states();
+    let eps = 1e-9 * h;
     loop {
         cur.clear();
-        cur.push(sample(&x, &mode, 0, step_index as f64 * h));
-        for i in 1..=nsteps {
-            // Times from the integer step index: every cycle samples the same phases exactly.
-            let t0 = step_index as f64 * h;
-            let t_half = t0 + 0.5 * h;
-            step_index += 1;
-            let t1 = step_index as f64 * h;
-            let (_, in_half) = kin.at(t_half);
-            let (_, in_full) = kin.at(t1);
-            let half = aero.advance(&mode, 0.5 * h);
-            let full = aero.advance(&mode, h);
-            let x_new = etdrk4_step(&st.coef, n, &x, &n1, |stage, xs, out| match stage {
-                Stage::Half => st.nonlinear(xs, &in_half, &half, out),
-                Stage::Full => st.nonlinear(xs, &in_full, &full, out),
-            });
-            if !x_new[..n].iter().all(|v| v.is_finite()) {
-                return Err(Error::Numerical(format!(
-                    "non-finite aerodynamic state in cycle {} at phase {:.2} deg",
-                    cycles + 1,
-                    kin.phase(t1).to_degrees()
-                )));
-            }
-            x = x_new;
-            for v in x[..n].iter_mut() {
-                if v.abs() < 1e-250 {
-                    *v = 0.0;
+        cur.push(first);
+        // Sample times from integer indices: every cycle samples the same phases exactly.
+        let base = cycles * nsteps;
+        let t_end = (base + nsteps) as f64 * h;
+        let mut next = 1;
+        let res = st.advance_to(
+            t_end,
+            |x| x[..n].iter().all(|v| v.is_finite()),
+            |seg| {
+                while next <= nsteps {
+                    let t = (base + next) as f64 * h;
+                    if t > seg.t1 + eps {
+                        break;
+                    }
+                    let s = if (t - seg.t1).abs() <= eps {
+                        sample(&seg.end_state, &seg.end_mode, next, t)
+                    } else {
+                        let m = aero.advance(&seg.mode, t - seg.t0);
+                        sample(&seg.state_at(t), &m, next, t)
+                    };
+                    cur.push(s);
+                    next += 1;
                 }
-            }
-            // Mode update from the step's start over dt = h (advances tau_v itself).
-            if aero.update_mode(&x, &in_full, &mut mode, h) {
-                st.set_mode(&mode, false);
-            }
-            st.nonlinear(&x, &in_full, &mode, &mut n1);
-            cur.push(sample(&x, &mode, i, t1));
+            },
+        );
+        if let Err(stop) = res {
+            return Err(Error::Numerical(format!(
+                "non-finite aerodynamic state in cycle {} at phase {:.2} deg",
+                cycles + 1,
+                kin.phase(stop.t).to_degrees()
+            )));
+        }
+        if cur.len() != nsteps + 1 {
+            return Err(Error::Numerical(format!(
+                "cycle {} has {} samples instead of {}",
+                cycles + 1,
+                cur.len(),
+                nsteps + 1
+            )));
         }
         cycles += 1;
         if !prev.is_empty() {
@@ -513,10 +641,19 @@ pub fn run_pitching<A: AeroModel>(
                 })
                 .fold(0.0, f64::max);
         }
-        if (cycles >= opt.min_cycles && diff < opt.tolerance) || cycles >= opt.max_cycles {
+        if (cycles >= min_cycles && diff < opt.tolerance) || cycles >= max_cycles {
             break;
         }
+        first = cur[nsteps];
+        first.phase_deg = -90.0;
+        first.t_s = 0.0;
         std::mem::swap(&mut prev, &mut cur);
+    }
+    if let Some(seconds) = tail {
+        // The rest of a fixed duration after the last whole cycle (not reported).
+        let n = aero.n_states();
+        st.advance_to(seconds, |x| x[..n].iter().all(|v| v.is_finite()), |_| {})
+            .map_err(|_| Error::Numerical("non-finite aerodynamic state after the last cycle".into()))?;
     }
     let summary = summarize(&cur[..nsteps], motion);
     Ok(PitchingCycle {
@@ -531,9 +668,9 @@ pub fn run_pitching<A: AeroModel>(
         cycle_difference: diff,
         summary,
         samples: cur,
+        work: st.stats,
     })
 }
-
 fn summarize(s: &[CycleSample], motion: &PitchingMotion) -> CycleSummary {
     let max = |f: fn(&CycleSample) -> f64| s.iter().map(f).fold(f64::NEG_INFINITY, f64::max);
     let min = |f: fn(&CycleSample) -> f64| s.iter().map(f).fold(f64::INFINITY, f64::min);

@@ -1,21 +1,43 @@
-//! Time stepping of the hybrid aeroelastic system.
+//! Time stepping of hybrid (piecewise-smooth) systems: the aeroelastic section and the
+//! prescribed-motion driver share one exponential stepper with event location.
 //!
-//! The continuous states obey `y' = L y + N(y)` with `L` diagonal: zero for the structure and
-//! the (mode-dependent) decay rates of the aerodynamic lags. The non-circulatory BL states have
-//! time constants of 0.07–0.6 ms against structural periods of ~0.3 s, so an explicit method
-//! would need steps below ~0.2 ms. [`Scheme::Etdrk4`] (Cox & Matthews 2002, exponential time
-//! differencing, 4th order) integrates `L` exactly and `N` with RK4-like stages, so the step is
-//! set by the structural and dynamic-stall time scales only; it reduces to classical RK4 where
-//! `L = 0` and preserves fixed points exactly. The discrete flow phase of the dynamic-stall
-//! model is frozen during a step and updated at step boundaries (hybrid stepping); the vortex
-//! counter `tau_v` advances exactly within the step.
+//! The continuous states obey `y' = L y + N(t, y)` with `L` diagonal: zero for the structure
+//! and the (mode-dependent) decay rates of the aerodynamic lags. The non-circulatory BL states
+//! have time constants of 0.07–0.6 ms against structural periods of ~0.3 s, so an explicit
+//! method would need steps below ~0.2 ms. [`Scheme::Etdrk4`] (Cox & Matthews 2002, exponential
+//! time differencing, 4th order) integrates `L` exactly and `N` with RK4-like stages, so the
+//! step is set by the structural and dynamic-stall time scales only; it reduces to classical
+//! RK4 where `L = 0` and preserves fixed points exactly.
 //!
-//! The scheme choice is justified by measurement in `docs/model.md`.
+//! # Events
+//!
+//! The discrete mode of the dynamic-stall model (flow phase, sign test, vortex counter
+//! regime) is constant between the zeros of its *guard functions* ([`Hybrid::guards`], from
+//! [`AeroModel::guards`], plus the kinks of piecewise spring laws). After each step the
+//! guards are evaluated at its end; where one has changed sign, the crossing is located on the
+//! step's dense output — the cubic Hermite interpolant of the states and derivatives at both
+//! ends, `O(h^4)` accurate — by the Illinois variant of regula falsi (at most
+//! [`MAX_ROOT_ITERATIONS`] iterations per guard, to `1e-10` of the step). The step is cut
+//! there, the mode is updated ([`Hybrid::update_mode`]) and the next step starts at the event
+//! with the full step length. No step straddles a switch or a kink, so the scheme keeps its
+//! order on the smooth pieces (measured in `docs/model.md`, §5). Output at fixed sample times
+//! comes from the same dense output.
+//!
+//! # Public API for advancing the hybrid state
+//!
+//! * [`simulate`] / [`simulate_from`]: a run with samples, summary and optional series.
+//! * [`Integrator`]: the state `(t, y, mode)` of the aeroelastic system, advanced by
+//!   [`Integrator::advance_to`] over any time span, with a callback per accepted interval
+//!   ([`Segment`], whose dense output gives the state at any time inside it).
+//! * [`flow`]: the flow map `(y, mode) -> (y(T), mode(T))`.
+//! * [`ExpStepper`] on any [`Hybrid`] system (the driver uses it for prescribed motion).
 
-use crate::aero::{AeroModel, Branch};
-use crate::response::{summarize, Summary};
+use crate::aero::{AeroModel, Branch, FlowPhase, Slaved, SlavedInput, MAX_AERO_STATES, MAX_GUARDS};
+use crate::response::{FlowEvent, Sample, Summary, SummaryBuilder};
 use crate::system::{Eval, StateVec, System, MAX_STATES, N_STRUCT};
 use serde::{Deserialize, Serialize};
+
+pub use crate::response::TimeSeries;
 
 /// Time-stepping scheme.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -44,12 +66,19 @@ pub struct Initial {
 /// Options of a time simulation.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SimOptions {
-    /// Time step (s).
+    /// Integration step (s). The default, 4 ms, is chosen by the step-convergence study of
+    /// `docs/model.md` §5.
     pub dt: f64,
-    /// Simulated duration (s).
+    /// Simulated duration (s), rounded to a whole number of steps.
     pub duration: f64,
-    /// Store every n-th step in the time series (>= 1).
+    /// Interval of the samples (s) the summary is computed from and the series holds, from the
+    /// integrator's dense output (independent of `dt`; default 1 ms).
+    pub sample_dt: f64,
+    /// Store every n-th sample in the time series (>= 1).
     pub output_every: usize,
+    /// Keep the time series. Without it the summary is computed on the fly in memory that
+    /// does not grow with the simulated time.
+    pub store_series: bool,
     /// Fraction of the run at its end over which the summary is computed, in (0, 1].
     pub settle_fraction: f64,
     /// Initial disturbance.
@@ -60,14 +89,23 @@ pub struct SimOptions {
     pub max_plunge: f64,
     /// Scheme.
     pub scheme: Scheme,
+    /// Locate the guard crossings inside the step (default). Off, the mode is updated at step
+    /// ends only (first-order switching; kept for the convergence study).
+    pub event_location: bool,
 }
+
+/// Default integration step (s): the largest step at which halving it changes the LCO pitch
+/// peak-to-peak of the four cases of the convergence study by less than 0.5 %.
+pub const DEFAULT_DT: f64 = 4e-3;
 
 impl Default for SimOptions {
     fn default() -> Self {
         Self {
-            dt: 1e-3,
+            dt: DEFAULT_DT,
             duration: 20.0,
+            sample_dt: 1e-3,
             output_every: 1,
+            store_series: true,
             settle_fraction: 0.5,
             initial: Initial {
                 tb: 1f64.to_radians(),
@@ -76,131 +114,49 @@ impl Default for SimOptions {
             max_pitch: std::f64::consts::FRAC_PI_2,
             max_plunge: 100.0,
             scheme: Scheme::Etdrk4,
+            event_location: true,
         }
     }
 }
 
-/// Time series of a simulation (one entry per stored step). Angles in degrees.
-#[derive(Debug, Clone, Default, Serialize)]
-pub struct TimeSeries {
-    /// Time (s).
-    pub t: Vec<f64>,
-    /// Plunge `hb` (dimensionless, positive down).
-    pub plunge_hb: Vec<f64>,
-    /// Plunge `h` (mm, positive down).
-    pub plunge_mm: Vec<f64>,
-    /// Structural pitch `tb` (deg).
-    pub pitch_deg: Vec<f64>,
-    /// Incidence `theta = tb + theta_p` (deg).
-    pub incidence_deg: Vec<f64>,
-    /// Angle of attack `alpha` (deg).
-    pub alpha_deg: Vec<f64>,
-    /// Plunge rate `h'` (mm/s).
-    pub plunge_rate_mm_s: Vec<f64>,
-    /// Pitch rate `tb'` (deg/s).
-    pub pitch_rate_deg_s: Vec<f64>,
-    /// Lift coefficient.
-    pub cl: Vec<f64>,
-    /// Moment coefficient about the elastic axis.
-    pub cm_ea: Vec<f64>,
-    /// Normal-force coefficient.
-    pub cn: Vec<f64>,
-    /// Lagged normal-force coefficient Cn'.
-    pub cn_prime: Vec<f64>,
-    /// Delayed separation point `f_a`.
-    pub f_a: Vec<f64>,
-    /// Vortex time `tau_v` (semichords).
-    pub tau_v: Vec<f64>,
-    /// Flow phase code (0 attached, 1 vortex shedding, 2 reattachment).
-    pub phase: Vec<u8>,
-}
-
-impl TimeSeries {
-    /// The float columns with their names (units in the names), in a fixed order: what
-    /// `timeseries.csv` holds besides the flow phase.
-    pub fn columns(&self) -> [(&'static str, &[f64]); 14] {
-        [
-            ("t_s", &self.t),
-            ("plunge_hb", &self.plunge_hb),
-            ("plunge_mm", &self.plunge_mm),
-            ("pitch_deg", &self.pitch_deg),
-            ("incidence_deg", &self.incidence_deg),
-            ("alpha_deg", &self.alpha_deg),
-            ("plunge_rate_mm_s", &self.plunge_rate_mm_s),
-            ("pitch_rate_deg_s", &self.pitch_rate_deg_s),
-            ("cl", &self.cl),
-            ("cm_ea", &self.cm_ea),
-            ("cn", &self.cn),
-            ("cn_prime", &self.cn_prime),
-            ("f_a", &self.f_a),
-            ("tau_v", &self.tau_v),
-        ]
-    }
-
-    /// Number of samples.
-    pub fn len(&self) -> usize {
-        self.t.len()
-    }
-
-    /// True if empty.
-    pub fn is_empty(&self) -> bool {
-        self.t.is_empty()
-    }
-
-    fn push<A: AeroModel>(
-        &mut self,
-        t: f64,
-        sys: &System<A>,
-        y: &StateVec,
-        mode: &A::Mode,
-        ev: &Eval,
-    ) {
-        let d = sys.diagnostics(y, mode, &ev.input);
-        let l_mm = sys.plunge_length * 1e3;
-        self.t.push(t);
-        self.plunge_hb.push(y[0]);
-        self.plunge_mm.push(y[0] * l_mm);
-        self.pitch_deg.push(y[1].to_degrees());
-        self.incidence_deg.push((y[1] + sys.preset).to_degrees());
-        self.alpha_deg.push(ev.input.alpha.to_degrees());
-        self.plunge_rate_mm_s.push(y[2] * l_mm);
-        self.pitch_rate_deg_s.push(y[3].to_degrees());
-        self.cl.push(ev.loads.cl);
-        self.cm_ea.push(ev.loads.cm_ea);
-        self.cn.push(ev.loads.cn);
-        self.cn_prime.push(d.cn_prime);
-        self.f_a.push(d.f_a);
-        self.tau_v.push(d.tau_v);
-        self.phase.push(d.phase.code());
-    }
+/// Work done by a stepper.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+pub struct StepStats {
+    /// Accepted steps (intervals ending at a step end or at a located event).
+    pub steps: usize,
+    /// Located guard crossings (the steps cut there are counted in `steps`).
+    pub events: usize,
+    /// Right-hand-side evaluations.
+    pub rhs_evaluations: usize,
 }
 
 /// Result of a time simulation.
 #[derive(Debug, Clone)]
 pub struct Simulation {
-    /// The stored time series (finite values only; a diverging run stops before the blow-up).
+    /// The stored time series (empty unless [`SimOptions::store_series`]; finite values only:
+    /// a diverging run stops before the blow-up).
     pub series: TimeSeries,
     /// Summary over the settled part.
     pub summary: Summary,
-    /// Steps taken.
+    /// Whole steps of `dt` simulated (`steps * dt` is the simulated time).
     pub steps: usize,
     /// Final state (for continuation).
     pub final_state: StateVec,
+    /// Work done by the integrator.
+    pub work: StepStats,
 }
 
 /// `phi_1..phi_3` of exponential integrators at `z`.
 fn phis(z: f64) -> [f64; 3] {
     if z.abs() < 0.5 {
-        // Taylor series phi_k(z) = sum_j z^j / (j + k)!
+        // Taylor series phi_k(z) = sum_j z^j / (j + k)!, 18 terms (|z|^18/18! < 1e-21).
         let mut out = [0.0; 3];
+        let mut fact = 1.0;
         for (k, o) in out.iter_mut().enumerate() {
-            let mut fact = 1.0;
-            for i in 1..=(k + 1) {
-                fact *= i as f64;
-            }
+            fact *= (k + 1) as f64;
             let mut term = 1.0 / fact;
             let mut sum = term;
-            for j in 1..20 {
+            for j in 1..18 {
                 term *= z / (j + k + 1) as f64;
                 sum += term;
             }
@@ -216,8 +172,8 @@ fn phis(z: f64) -> [f64; 3] {
     }
 }
 
-/// ETDRK4 coefficients of one diagonal entry for step `h` (shared with [`crate::driver`]).
-#[derive(Debug, Clone, Copy, Default)]
+/// ETDRK4 coefficients of one diagonal entry for step `h`.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub(crate) struct Coef {
     e: f64,
     e2: f64,
@@ -230,6 +186,17 @@ pub(crate) struct Coef {
 impl Coef {
     /// Coefficients for the decay rate `c` (1/s) and step `h` (s).
     pub(crate) fn new(c: f64, h: f64) -> Self {
+        if c == 0.0 {
+            // Classical RK4 weights.
+            return Coef {
+                e: 1.0,
+                e2: 1.0,
+                p2: 0.5 * h,
+                f1: h / 6.0,
+                f2: h / 6.0,
+                f3: h / 6.0,
+            };
+        }
         let z = c * h;
         let [p1, p2, p3] = phis(z);
         let [q1, _, _] = phis(0.5 * z);
@@ -244,73 +211,9 @@ impl Coef {
     }
 }
 
-/// A stepper holding the scheme coefficients for one system and step.
-pub struct Stepper<'a, A: AeroModel> {
-    sys: &'a System<A>,
-    n: usize,
-    h: f64,
-    l: StateVec,
-    coef: [Coef; MAX_STATES],
-    scheme: Scheme,
-}
-
-impl<'a, A: AeroModel> Stepper<'a, A> {
-    /// Prepare a stepper with step `h` (s) in `mode`.
-    pub fn new(sys: &'a System<A>, h: f64, scheme: Scheme, mode: &A::Mode) -> Self {
-        let mut s = Self {
-            sys,
-            n: sys.n_states(),
-            h,
-            l: [0.0; MAX_STATES],
-            coef: [Coef::default(); MAX_STATES],
-            scheme,
-        };
-        s.set_mode(mode);
-        s
-    }
-
-    /// Recompute the coefficients for a new mode (only entries whose `L` changed).
-    pub fn set_mode(&mut self, mode: &A::Mode) {
-        let mut l = [0.0; MAX_STATES];
-        if self.scheme == Scheme::Etdrk4 {
-            self.sys.stiff_diagonal(mode, &mut l);
-        }
-        for i in 0..self.n {
-            if l[i] != self.l[i] || self.coef[i].e == 0.0 {
-                self.coef[i] = Coef::new(l[i], self.h);
-            }
-        }
-        self.l = l;
-    }
-
-    #[inline]
-    fn nonlinear(&self, y: &StateVec, mode: &A::Mode, out: &mut StateVec) -> Eval {
-        let ev = self.sys.rhs(y, mode, Branch::AsWritten, out);
-        for i in 0..self.n {
-            out[i] -= self.l[i] * y[i];
-        }
-        ev
-    }
-
-    /// One step from `y` with the nonlinear part `n1 = N(y)` already known; returns the new
-    /// state.
-    #[inline]
-    pub fn step(&self, y: &StateVec, n1: &StateVec, mode: &A::Mode) -> StateVec {
-        let half = self.sys.aero.advance(mode, 0.5 * self.h);
-        let full = self.sys.aero.advance(mode, self.h);
-        etdrk4_step(&self.coef, self.n, y, n1, |stage, x, out| {
-            let m = match stage {
-                Stage::Half => &half,
-                Stage::Full => &full,
-            };
-            self.nonlinear(x, m, out);
-        })
-    }
-}
-
 /// Where an ETDRK4 stage evaluates the nonlinear part: at the middle or the end of the step.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) enum Stage {
+enum Stage {
     /// `t + h/2` (stages 2 and 3).
     Half,
     /// `t + h` (stage 4).
@@ -321,7 +224,7 @@ pub(crate) enum Stage {
 /// coefficients `c`, first `n` entries used), from `y` with `n1 = N(t, y)` known. `nonlinear`
 /// evaluates `N` at a stage's time and state into its last argument.
 #[inline]
-pub(crate) fn etdrk4_step<const M: usize>(
+fn etdrk4_step<const M: usize>(
     c: &[Coef; M],
     n: usize,
     y: &[f64; M],
@@ -354,12 +257,858 @@ pub(crate) fn etdrk4_step<const M: usize>(
     out
 }
 
+/// Largest number of guard functions of a [`Hybrid`] system.
+pub const MAX_SYSTEM_GUARDS: usize = MAX_GUARDS + 8;
+
+/// Iteration cap of the root finder per guard crossing.
+pub const MAX_ROOT_ITERATIONS: usize = 60;
+
+/// Relative tolerance (fraction of the step) to which a guard crossing is located.
+const ROOT_TOLERANCE: f64 = 1e-10;
+
+/// Consecutive events closer than `1e-9` of a step to the previous one after which a step is
+/// taken without locating (protection against chattering at a degenerate switch).
+const MAX_TINY_EVENTS: u32 = 16;
+
+/// A hybrid (piecewise-smooth) system `y' = L(mode) y + N(t, y, mode)`, `L` diagonal, with
+/// guard functions that mark mode switches and kinks. Implemented by the aeroelastic section
+/// and by the prescribed-motion driver; stepped by [`ExpStepper`].
+pub trait Hybrid<const N: usize> {
+    /// Discrete state.
+    type Mode: Copy + PartialEq + std::fmt::Debug;
+    /// What the right-hand side computes besides the derivatives (loads, motion).
+    type Eval: Copy;
+    /// Number of states used (the first `dim` entries of the arrays).
+    fn dim(&self) -> usize;
+    /// Diagonal `L` (1/s) in `mode`.
+    fn diagonal(&self, mode: &Self::Mode, l: &mut [f64; N]);
+    /// The mode `elapsed` seconds after it was set (continuous counters advance).
+    fn advance_mode(&self, mode: &Self::Mode, elapsed: f64) -> Self::Mode;
+    /// Full right-hand side `f = L y + N` at time `t` into `dy`.
+    fn rhs(&self, t: f64, y: &[f64; N], mode: &Self::Mode, dy: &mut [f64; N]) -> Self::Eval;
+    /// Guard functions in `mode` (see [`AeroModel::guards`]); returns how many.
+    fn guards(
+        &self,
+        t: f64,
+        y: &[f64; N],
+        ev: &Self::Eval,
+        mode: &Self::Mode,
+        g: &mut [f64; MAX_SYSTEM_GUARDS],
+    ) -> usize;
+    /// Update `mode` (set `elapsed` seconds ago) from the state at time `t`; true if it
+    /// changed beyond the advance of its counters.
+    fn update_mode(
+        &self,
+        t: f64,
+        y: &[f64; N],
+        ev: &Self::Eval,
+        mode: &mut Self::Mode,
+        elapsed: f64,
+    ) -> bool;
+    /// Quasi-steady values `s` of the slaved stiff states at `(t, y)` (see
+    /// [`AeroModel::slaved_states`]; zero for the other states): the stepper integrates
+    /// `z = y - s`. Reads only the states that are not slaved. Returns false, leaving `s`
+    /// untouched, if the system has no slaved states (the default).
+    fn offset(&self, t: f64, y: &[f64; N], s: &mut [f64; N]) -> bool {
+        let _ = (t, y, s);
+        false
+    }
+    /// Rate `ds/dt` (into `sd`) at `(t, y)` from the right-hand side `dy` and evaluation
+    /// there; called only if [`Hybrid::offset`] returned true.
+    fn offset_rate(
+        &self,
+        t: f64,
+        y: &[f64; N],
+        dy: &[f64; N],
+        ev: &Self::Eval,
+        sd: &mut [f64; N],
+    ) {
+        let _ = (t, y, dy, ev, sd);
+    }
+}
+/// The step was stopped: the state it produced was not admissible (non-finite or beyond a
+/// limit). The stepper stays at the start of that step, time `t` (s).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Stopped {
+    /// Time of the last admissible state (s).
+    pub t: f64,
+}
+
+/// One accepted interval `[t0, t1]` of an [`ExpStepper`], with its dense output.
+#[derive(Debug, Clone, Copy)]
+pub struct Segment<M, E, const N: usize> {
+    /// Start of the interval (s).
+    pub t0: f64,
+    /// End of the interval (s): the end of the step or a located guard crossing.
+    pub t1: f64,
+    /// Mode during the interval (as set at `t0`; advance it with [`Hybrid::advance_mode`]).
+    pub mode: M,
+    /// State at `t1`.
+    pub end_state: [f64; N],
+    /// Evaluation at `t1` in [`Segment::end_mode`].
+    pub end_eval: E,
+    /// Mode from `t1` on.
+    pub end_mode: M,
+    /// Whether the mode changed at `t1`.
+    pub mode_changed: bool,
+    /// Whether `t1` is a located guard crossing.
+    pub event: bool,
+    len: f64,
+    n: usize,
+    y0: [f64; N],
+    f0: [f64; N],
+    y1: [f64; N],
+    f1: [f64; N],
+}
+
+impl<M, E, const N: usize> Segment<M, E, N> {
+    #[inline]
+    fn basis(&self, t: f64) -> [f64; 4] {
+        let s = (t - self.t0) / self.len;
+        let s2 = s * s;
+        let s3 = s2 * s;
+        [
+            2.0 * s3 - 3.0 * s2 + 1.0,
+            (s3 - 2.0 * s2 + s) * self.len,
+            3.0 * s2 - 2.0 * s3,
+            (s3 - s2) * self.len,
+        ]
+    }
+
+    /// Dense output: the state at time `t` in `[t0, t1]` (cubic Hermite interpolation of the
+    /// step's end states and derivatives, `O(h^4)`).
+    #[inline]
+    pub fn state_at(&self, t: f64) -> [f64; N] {
+        let [a, b, c, d] = self.basis(t);
+        let mut y = [0.0; N];
+        for i in 0..self.n {
+            y[i] = a * self.y0[i] + b * self.f0[i] + c * self.y1[i] + d * self.f1[i];
+        }
+        y
+    }
+
+    /// Dense output of component `i` at time `t`.
+    #[inline]
+    pub fn component_at(&self, i: usize, t: f64) -> f64 {
+        let [a, b, c, d] = self.basis(t);
+        a * self.y0[i] + b * self.f0[i] + c * self.y1[i] + d * self.f1[i]
+    }
+}
+
+/// Number of cached coefficient sets per state (the BL lags take at most five values of
+/// `T_f` and four of `T_v`).
+const COEF_CACHE: usize = 6;
+
+/// Exponential (ETDRK4) stepper with event location for a [`Hybrid`] system.
+///
+/// Slaved stiff states are integrated as deviations from their quasi-steady values
+/// ([`Hybrid::offset`]); the state the stepper reports is always the system's own `y`.
+pub struct ExpStepper<S: Hybrid<N>, const N: usize> {
+    sys: S,
+    n: usize,
+    h: f64,
+    scheme: Scheme,
+    slaved: bool,
+    l: [f64; N],
+    coef: [Coef; N],
+    cache: Vec<[(f64, Coef); COEF_CACHE]>,
+    cache_len: [u8; N],
+    t: f64,
+    cur: Point<S::Eval, N>,
+    mode: S::Mode,
+    ng: usize,
+    tiny: u32,
+    locate: bool,
+    /// Work counters.
+    pub stats: StepStats,
+}
+
+#[inline]
+fn side(g: f64) -> bool {
+    g >= 0.0
+}
+
+/// Values at one point: the state `y`, its offset `s`, the full derivative `f`, the
+/// nonlinear part `N` of the integration variables `z = y - s`, the evaluation and the guards.
+#[derive(Clone, Copy)]
+struct Point<E, const N: usize> {
+    y: [f64; N],
+    s: [f64; N],
+    f: [f64; N],
+    n: [f64; N],
+    ev: E,
+    g: [f64; MAX_SYSTEM_GUARDS],
+}
+
+impl<S: Hybrid<N>, const N: usize> ExpStepper<S, N> {
+    /// A stepper for `sys` with step `h` (s) from state `y0` in `mode0` at time `t0`. The mode
+    /// is settled first ([`Hybrid::update_mode`] with zero elapsed time).
+    pub fn new(sys: S, h: f64, scheme: Scheme, t0: f64, y0: [f64; N], mode0: S::Mode) -> Self {
+        let n = sys.dim();
+        let mut s0 = [0.0; N];
+        let slaved = sys.offset(t0, &y0, &mut s0);
+        let mut d = [0.0; N];
+        let ev = sys.rhs(t0, &y0, &mode0, &mut d);
+        let mut s = Self {
+            n,
+            h,
+            scheme,
+            slaved,
+            l: [f64::NAN; N],
+            coef: [Coef::default(); N],
+            cache: vec![[(f64::NAN, Coef::default()); COEF_CACHE]; N],
+            cache_len: [0; N],
+            t: t0,
+            cur: Point {
+                y: y0,
+                s: s0,
+                f: d,
+                n: [0.0; N],
+                ev,
+                g: [0.0; MAX_SYSTEM_GUARDS],
+            },
+            mode: mode0,
+            ng: 0,
+            tiny: 0,
+            locate: true,
+            stats: StepStats::default(),
+            sys,
+        };
+        s.set_mode();
+        s.refresh();
+        let mut m = s.mode;
+        let changed = s.sys.update_mode(t0, &s.cur.y, &s.cur.ev, &mut m, 0.0);
+        s.mode = m;
+        if changed {
+            s.set_mode();
+            s.refresh();
+        }
+        s
+    }
+
+    /// Turn event location off (the mode is then updated at step ends only, as a plain
+    /// hybrid stepper would; for studies of the benefit of event location).
+    pub fn set_event_location(&mut self, on: bool) {
+        self.locate = on;
+    }
+
+    /// The system.
+    pub fn system(&self) -> &S {
+        &self.sys
+    }
+
+    /// Current time (s).
+    pub fn time(&self) -> f64 {
+        self.t
+    }
+
+    /// Current state.
+    pub fn state(&self) -> &[f64; N] {
+        &self.cur.y
+    }
+
+    /// Current mode.
+    pub fn mode(&self) -> &S::Mode {
+        &self.mode
+    }
+
+    /// Evaluation at the current state.
+    pub fn eval(&self) -> &S::Eval {
+        &self.cur.ev
+    }
+
+    /// Step length (s).
+    pub fn step_length(&self) -> f64 {
+        self.h
+    }
+
+    /// Coefficients for the current mode's `L` (cached per distinct `L` entry).
+    fn set_mode(&mut self) {
+        let mut l = [0.0; N];
+        if self.scheme == Scheme::Etdrk4 {
+            self.sys.diagonal(&self.mode, &mut l);
+        }
+        for i in 0..self.n {
+            if l[i].to_bits() == self.l[i].to_bits() {
+                continue;
+            }
+            let len = self.cache_len[i] as usize;
+            let hit = self.cache[i][..len]
+                .iter()
+                .find(|(li, _)| li.to_bits() == l[i].to_bits());
+            self.coef[i] = match hit {
+                Some((_, c)) => *c,
+                None => {
+                    let c = Coef::new(l[i], self.h);
+                    if len < COEF_CACHE {
+                        self.cache[i][len] = (l[i], c);
+                        self.cache_len[i] += 1;
+                    }
+                    c
+                }
+            };
+        }
+        self.l = l;
+    }
+
+    /// Derivative, `N` and evaluation at the current state in the current mode, and the
+    /// guards.
+    fn refresh(&mut self) {
+        let y = self.cur.y;
+        let mode = self.mode;
+        let mut p = self.eval_y(self.t, &y, &mode);
+        self.ng = self.sys.guards(self.t, &y, &p.ev, &mode, &mut p.g);
+        self.cur = p;
+    }
+
+    /// Everything but the guards at the state `y` (time `t`, `mode`), with the current `L`.
+    #[inline]
+    fn eval_y(&self, t: f64, y: &[f64; N], mode: &S::Mode) -> Point<S::Eval, N> {
+        let mut s = [0.0; N];
+        if self.slaved {
+            self.sys.offset(t, y, &mut s);
+        }
+        self.eval_ys(t, y, s, mode)
+    }
+
+    /// As [`ExpStepper::eval_y`] with the offset `s` known.
+    #[inline]
+    fn eval_ys(&self, t: f64, y: &[f64; N], s: [f64; N], mode: &S::Mode) -> Point<S::Eval, N> {
+        let mut f = [0.0; N];
+        let ev = self.sys.rhs(t, y, mode, &mut f);
+        let mut n = [0.0; N];
+        if self.slaved {
+            let mut sd = [0.0; N];
+            self.sys.offset_rate(t, y, &f, &ev, &mut sd);
+            for i in 0..self.n {
+                n[i] = f[i] - sd[i] - self.l[i] * (y[i] - s[i]);
+            }
+        } else {
+            for i in 0..self.n {
+                n[i] = f[i] - self.l[i] * y[i];
+            }
+        }
+        Point {
+            y: *y,
+            s,
+            f,
+            n,
+            ev,
+            g: [0.0; MAX_SYSTEM_GUARDS],
+        }
+    }
+
+    /// Everything but the guards from the integration variables `z` (time `t`, `mode`).
+    #[inline]
+    fn eval_z(&self, t: f64, z: &[f64; N], mode: &S::Mode) -> Point<S::Eval, N> {
+        if !self.slaved {
+            return self.eval_ys(t, z, [0.0; N], mode);
+        }
+        let mut s = [0.0; N];
+        self.sys.offset(t, z, &mut s);
+        let mut y = *z;
+        for i in 0..self.n {
+            y[i] += s[i];
+        }
+        self.eval_ys(t, &y, s, mode)
+    }
+
+    /// Advance to `t_end` (s). After every accepted interval `on_segment` is called with it.
+    /// A step whose end state fails `admissible` stops the run at its start.
+    pub fn advance_to(
+        &mut self,
+        t_end: f64,
+        admissible: impl Fn(&[f64; N]) -> bool,
+        mut on_segment: impl FnMut(&Segment<S::Mode, S::Eval, N>),
+    ) -> Result<(), Stopped> {
+        let n = self.n;
+        while t_end - self.t > 1e-9 * self.h {
+            let remaining = t_end - self.t;
+            let (len, fresh) = if remaining < self.h * (1.0 - 1e-9) {
+                let mut c = [Coef::default(); N];
+                for i in 0..n {
+                    c[i] = Coef::new(self.l[i], remaining);
+                }
+                (remaining, Some(c))
+            } else {
+                (self.h, None)
+            };
+            let coef = fresh.as_ref().unwrap_or(&self.coef);
+            let (t0, mode) = (self.t, self.mode);
+            let half = self.sys.advance_mode(&mode, 0.5 * len);
+            let full = self.sys.advance_mode(&mode, len);
+            let mut z0 = self.cur.y;
+            for i in 0..n {
+                z0[i] -= self.cur.s[i];
+            }
+            let mut z1 = etdrk4_step(coef, n, &z0, &self.cur.n, |stage, z, out| {
+                let (ts, m) = match stage {
+                    Stage::Half => (t0 + 0.5 * len, &half),
+                    Stage::Full => (t0 + len, &full),
+                };
+                *out = self.eval_z(ts, z, m).n;
+            });
+            self.stats.rhs_evaluations += 3;
+            // Flush values below 1e-250 to zero: a long decay would otherwise reach subnormal
+            // numbers, whose arithmetic is ~25x slower; the change is far below any tolerance.
+            for v in z1[..n].iter_mut() {
+                if v.abs() < 1e-250 {
+                    *v = 0.0;
+                }
+            }
+            let mut end = self.eval_z(t0 + len, &z1, &full);
+            self.stats.rhs_evaluations += 1;
+            if !admissible(&end.y) {
+                return Err(Stopped { t: self.t });
+            }
+            let ng = self.sys.guards(t0 + len, &end.y, &end.ev, &full, &mut end.g);
+            let mut seg = Segment {
+                t0,
+                t1: t0 + len,
+                mode,
+                end_state: end.y,
+                end_eval: end.ev,
+                end_mode: full,
+                mode_changed: false,
+                event: false,
+                len,
+                n,
+                y0: self.cur.y,
+                f0: self.cur.f,
+                y1: end.y,
+                f1: end.f,
+            };
+            let crossed = ng == self.ng
+                && (0..ng).any(|i| side(self.cur.g[i]) != side(end.g[i]))
+                && self.locate
+                && self.tiny < MAX_TINY_EVENTS;
+            let (elapsed, end) = if crossed {
+                let (theta, p) = self.locate_crossing(&seg, ng, end);
+                self.stats.events += 1;
+                self.tiny = if theta < 1e-9 { self.tiny + 1 } else { 0 };
+                seg.t1 = t0 + theta * len;
+                seg.event = true;
+                (theta * len, p)
+            } else {
+                self.tiny = 0;
+                (len, end)
+            };
+            let mut new_mode = mode;
+            let changed = self
+                .sys
+                .update_mode(seg.t1, &end.y, &end.ev, &mut new_mode, elapsed);
+            self.t = seg.t1;
+            self.mode = new_mode;
+            self.cur = end;
+            self.ng = ng;
+            if changed {
+                self.set_mode();
+                self.refresh();
+                self.stats.rhs_evaluations += 1;
+            }
+            self.stats.steps += 1;
+            seg.end_state = self.cur.y;
+            seg.end_eval = self.cur.ev;
+            seg.end_mode = self.mode;
+            seg.mode_changed = changed;
+            on_segment(&seg);
+        }
+        Ok(())
+    }
+
+    /// Evaluate the dense output of `seg` at fraction `theta` of its step.
+    fn point(&mut self, seg: &Segment<S::Mode, S::Eval, N>, theta: f64) -> Point<S::Eval, N> {
+        let t = seg.t0 + theta * seg.len;
+        let y = seg.state_at(t);
+        let m = self.sys.advance_mode(&seg.mode, theta * seg.len);
+        let mut p = self.eval_y(t, &y, &m);
+        self.stats.rhs_evaluations += 1;
+        self.sys.guards(t, &y, &p.ev, &m, &mut p.g);
+        p
+    }
+
+    /// Earliest guard crossing in the step of `seg` (whose end values are `end`): fraction of
+    /// the step, on the new side of the crossing, and the values there.
+    fn locate_crossing(
+        &mut self,
+        seg: &Segment<S::Mode, S::Eval, N>,
+        ng: usize,
+        end: Point<S::Eval, N>,
+    ) -> (f64, Point<S::Eval, N>) {
+        let g0 = self.cur.g;
+        let mut hi = 1.0;
+        let mut p_hi = end;
+        let mut located = 0u64;
+        for _ in 0..ng {
+            // The first not yet located guard that changes sign on [0, hi].
+            let Some(i) =
+                (0..ng).find(|&i| located & (1 << i) == 0 && side(g0[i]) != side(p_hi.g[i]))
+            else {
+                break;
+            };
+            let new_side = side(p_hi.g[i]);
+            let (mut a, mut fa) = (0.0, g0[i]);
+            let (mut b, mut fb) = (hi, p_hi.g[i]);
+            let mut p_b = p_hi;
+            let mut last = 0i8;
+            for _ in 0..MAX_ROOT_ITERATIONS {
+                if b - a <= ROOT_TOLERANCE {
+                    break;
+                }
+                let mut c = (a * fb - b * fa) / (fb - fa);
+                if !(c > a && c < b) {
+                    c = 0.5 * (a + b);
+                }
+                let p = self.point(seg, c);
+                let fc = p.g[i];
+                if side(fc) == new_side {
+                    b = c;
+                    fb = fc;
+                    p_b = p;
+                    if last == -1 {
+                        fa *= 0.5;
+                    }
+                    last = -1;
+                } else {
+                    a = c;
+                    fa = fc;
+                    if last == 1 {
+                        fb *= 0.5;
+                    }
+                    last = 1;
+                }
+            }
+            hi = b;
+            p_hi = p_b;
+            located |= 1 << i;
+        }
+        (hi, p_hi)
+    }
+}
+/// The aeroelastic section as a [`Hybrid`] system: the aerodynamic model's guards plus the
+/// kinks of piecewise spring laws.
+#[derive(Debug, Clone)]
+pub struct Aeroelastic<'a, A: AeroModel> {
+    sys: &'a System<A>,
+    /// `(state index, position)` of spring kinks.
+    kinks: [(usize, f64); 8],
+    nk: usize,
+    slaved: Slaving,
+}
+
+/// The slaved stiff states of a model, with their index in the system's state vector.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Slaving {
+    list: [(usize, SlavedInput, f64); MAX_AERO_STATES],
+    n: usize,
+}
+
+impl Slaving {
+    /// The slaved states of `aero`, offset by `first` in the state vector.
+    pub(crate) fn of<A: AeroModel>(aero: &A, first: usize) -> Self {
+        let mut raw = [Slaved {
+            index: 0,
+            input: SlavedInput::Alpha,
+            rate: -1.0,
+        }; MAX_AERO_STATES];
+        let n = aero.slaved_states(&mut raw);
+        let mut list = [(0, SlavedInput::Alpha, 0.0); MAX_AERO_STATES];
+        for (o, r) in list.iter_mut().zip(&raw[..n]) {
+            *o = (first + r.index, r.input, 1.0 / r.rate);
+        }
+        Self { list, n }
+    }
+
+    /// Offsets `-u / a_i` for inputs `alpha` and `q` (or their rates for the offset rate).
+    #[inline]
+    pub(crate) fn fill<const N: usize>(&self, alpha: f64, q: f64, s: &mut [f64; N]) -> bool {
+        for &(i, input, inv) in &self.list[..self.n] {
+            let u = match input {
+                SlavedInput::Alpha => alpha,
+                SlavedInput::PitchRate => q,
+            };
+            s[i] = -u * inv;
+        }
+        self.n > 0
+    }
+}
+
+impl<'a, A: AeroModel> Aeroelastic<'a, A> {
+    /// Wrap `sys`.
+    pub fn new(sys: &'a System<A>) -> Self {
+        let mut kinks = [(0, 0.0); 8];
+        let mut nk = 0;
+        for (i, law) in [(0, &sys.section.plunge_law), (1, &sys.section.pitch_law)] {
+            for k in law.kinks() {
+                if nk < kinks.len() {
+                    kinks[nk] = (i, k);
+                    nk += 1;
+                }
+            }
+        }
+        Self {
+            sys,
+            kinks,
+            nk,
+            slaved: Slaving::of(&sys.aero, N_STRUCT),
+        }
+    }
+
+    /// The wrapped system.
+    pub fn system(&self) -> &'a System<A> {
+        self.sys
+    }
+}
+
+impl<A: AeroModel> Hybrid<MAX_STATES> for Aeroelastic<'_, A> {
+    type Mode = A::Mode;
+    type Eval = Eval;
+
+    fn dim(&self) -> usize {
+        self.sys.n_states()
+    }
+
+    fn diagonal(&self, mode: &A::Mode, l: &mut StateVec) {
+        self.sys.stiff_diagonal(mode, l);
+    }
+
+    #[inline]
+    fn advance_mode(&self, mode: &A::Mode, elapsed: f64) -> A::Mode {
+        self.sys.aero.advance(mode, elapsed)
+    }
+
+    #[inline]
+    fn rhs(&self, _t: f64, y: &StateVec, mode: &A::Mode, dy: &mut StateVec) -> Eval {
+        self.sys.rhs(y, mode, Branch::AsWritten, dy)
+    }
+
+    #[inline]
+    fn guards(
+        &self,
+        _t: f64,
+        y: &StateVec,
+        ev: &Eval,
+        mode: &A::Mode,
+        g: &mut [f64; MAX_SYSTEM_GUARDS],
+    ) -> usize {
+        let na = self.sys.aero.guards(&y[N_STRUCT..], &ev.input, mode, g);
+        for (j, &(i, k)) in self.kinks[..self.nk].iter().enumerate() {
+            g[na + j] = y[i] - k;
+        }
+        na + self.nk
+    }
+
+    fn update_mode(
+        &self,
+        _t: f64,
+        y: &StateVec,
+        ev: &Eval,
+        mode: &mut A::Mode,
+        elapsed: f64,
+    ) -> bool {
+        self.sys
+            .aero
+            .update_mode(&y[N_STRUCT..], &ev.input, mode, elapsed)
+    }
+
+    #[inline]
+    fn offset(&self, _t: f64, y: &StateVec, s: &mut StateVec) -> bool {
+        if self.slaved.n == 0 {
+            return false;
+        }
+        let (alpha, q) = self.sys.kinematics(y);
+        self.slaved.fill(alpha, q, s)
+    }
+
+    #[inline]
+    fn offset_rate(&self, _t: f64, _y: &StateVec, dy: &StateVec, ev: &Eval, sd: &mut StateVec) {
+        let q_dot = dy[3] * self.sys.section.chord / self.sys.speed;
+        self.slaved.fill(ev.input.alpha_dot, q_dot, sd);
+    }
+}
+
+/// An accepted interval of the aeroelastic integrator.
+pub type AeroelasticSegment<A> = Segment<<A as AeroModel>::Mode, Eval, MAX_STATES>;
+
+/// The hybrid state `(t, y, mode)` of an aeroelastic system and its exponential stepper with
+/// event location: the public way to advance the system over a time span (used by
+/// [`simulate_from`]; suitable for flow maps and shooting).
+pub struct Integrator<'a, A: AeroModel> {
+    stepper: ExpStepper<Aeroelastic<'a, A>, MAX_STATES>,
+}
+
+impl<'a, A: AeroModel> Integrator<'a, A> {
+    /// Start at time 0 from `y0` in `mode0` (settled once at the start) with step `dt` (s).
+    pub fn new(sys: &'a System<A>, dt: f64, scheme: Scheme, y0: StateVec, mode0: A::Mode) -> Self {
+        Self {
+            stepper: ExpStepper::new(Aeroelastic::new(sys), dt, scheme, 0.0, y0, mode0),
+        }
+    }
+
+    /// Current time (s).
+    pub fn time(&self) -> f64 {
+        self.stepper.time()
+    }
+
+    /// Current state.
+    pub fn state(&self) -> &StateVec {
+        self.stepper.state()
+    }
+
+    /// Current mode.
+    pub fn mode(&self) -> &A::Mode {
+        self.stepper.mode()
+    }
+
+    /// Loads and motion at the current state.
+    pub fn eval(&self) -> &Eval {
+        self.stepper.eval()
+    }
+
+    /// Work done so far.
+    pub fn stats(&self) -> StepStats {
+        self.stepper.stats
+    }
+
+    /// Turn event location off (see [`ExpStepper::set_event_location`]).
+    pub fn set_event_location(&mut self, on: bool) {
+        self.stepper.set_event_location(on);
+    }
+
+    /// Advance to time `t_end` (s), calling `on_segment` after each accepted interval. Stops
+    /// (with the time of the last admissible state) if a state is not finite or fails
+    /// `admissible`.
+    pub fn advance_to(
+        &mut self,
+        t_end: f64,
+        admissible: impl Fn(&StateVec) -> bool,
+        on_segment: impl FnMut(&AeroelasticSegment<A>),
+    ) -> Result<(), Stopped> {
+        let n = self.stepper.n;
+        self.stepper.advance_to(
+            t_end,
+            |y| y[..n].iter().all(|v| v.is_finite()) && admissible(y),
+            on_segment,
+        )
+    }
+}
+
+/// Flow map of the hybrid system: the state and mode `duration` seconds after `(y, mode)`
+/// (steps of `dt`, event location on, the last step shortened to end at `duration`).
+pub fn flow<A: AeroModel>(
+    sys: &System<A>,
+    y: StateVec,
+    mode: A::Mode,
+    duration: f64,
+    dt: f64,
+    scheme: Scheme,
+) -> Result<(StateVec, A::Mode), Stopped> {
+    let mut it = Integrator::new(sys, dt, scheme, y, mode);
+    it.advance_to(duration, |_| true, |_| {})?;
+    Ok((*it.state(), *it.mode()))
+}
+
 /// Simulate the system from the initial disturbance of `opt` (aero states settled at the
 /// initial incidence).
 pub fn simulate<A: AeroModel>(sys: &System<A>, opt: &SimOptions) -> Simulation {
     let i = opt.initial;
     let (y0, mode0) = sys.initial_state(i.hb, i.tb, i.hbd, i.tbd);
     simulate_from(sys, opt, y0, mode0)
+}
+
+/// Turns the integrator's intervals into samples at `j * sample_dt`: the summary (always) and
+/// the series (if stored).
+struct Recorder<'a, A: AeroModel> {
+    sys: &'a System<A>,
+    sample_dt: f64,
+    next: usize,
+    planned: usize,
+    every: usize,
+    builder: SummaryBuilder,
+    series: Option<TimeSeries>,
+}
+
+impl<A: AeroModel> Recorder<'_, A> {
+    fn sample(&mut self, j: usize, t: f64, y: &StateVec, mode: &A::Mode, ev: Option<&Eval>) {
+        let sys = self.sys;
+        let l_mm = sys.plunge_length * 1e3;
+        let pitch = y[1].to_degrees();
+        let incidence = (y[1] + sys.preset).to_degrees();
+        self.builder.push(t, pitch, y[0] * l_mm, incidence);
+        if let Some(series) = self.series.as_mut() {
+            if j % self.every == 0 {
+                let own;
+                let ev = match ev {
+                    Some(e) => e,
+                    None => {
+                        let mut dy = [0.0; MAX_STATES];
+                        own = sys.rhs(y, mode, Branch::AsWritten, &mut dy);
+                        &own
+                    }
+                };
+                let d = sys.diagnostics(y, mode, &ev.input);
+                series.push(&Sample {
+                    t,
+                    plunge_hb: y[0],
+                    plunge_mm: y[0] * l_mm,
+                    pitch_deg: pitch,
+                    incidence_deg: incidence,
+                    alpha_deg: ev.input.alpha.to_degrees(),
+                    plunge_rate_mm_s: y[2] * l_mm,
+                    pitch_rate_deg_s: y[3].to_degrees(),
+                    cl: ev.loads.cl,
+                    cm_ea: ev.loads.cm_ea,
+                    cn: ev.loads.cn,
+                    cn_prime: d.cn_prime,
+                    f_a: d.f_a,
+                    tau_v: d.tau_v,
+                    phase: d.phase.code(),
+                });
+            }
+        }
+    }
+
+    fn segment(&mut self, seg: &AeroelasticSegment<A>) {
+        let eps = 1e-9 * self.sample_dt;
+        while self.next < self.planned {
+            let j = self.next;
+            let t = j as f64 * self.sample_dt;
+            if t > seg.t1 + eps {
+                break;
+            }
+            if (t - seg.t1).abs() <= eps {
+                self.sample(j, t, &seg.end_state, &seg.end_mode, Some(&seg.end_eval));
+            } else {
+                let y = seg.state_at(t);
+                let m = self.sys.aero.advance(&seg.mode, t - seg.t0);
+                self.sample(j, t, &y, &m, None);
+            }
+            self.next += 1;
+        }
+        if seg.mode_changed {
+            let before = self.sys.diagnostics(&seg.end_state, &seg.mode, &seg.end_eval.input);
+            let after = self
+                .sys
+                .diagnostics(&seg.end_state, &seg.end_mode, &seg.end_eval.input);
+            if before.phase != after.phase
+                && matches!(
+                    after.phase,
+                    FlowPhase::VortexShedding | FlowPhase::Reattachment
+                )
+            {
+                let e = FlowEvent {
+                    t_s: seg.t1,
+                    phase: after.phase,
+                    incidence_deg: (seg.end_state[1] + self.sys.preset).to_degrees(),
+                    alpha_deg: seg.end_eval.input.alpha.to_degrees(),
+                };
+                self.builder.flow_event(&e);
+                if let Some(s) = self.series.as_mut() {
+                    s.flow_events.push(e);
+                }
+            }
+        }
+    }
 }
 
 /// Simulate the system from a given state and mode.
@@ -371,84 +1120,44 @@ pub fn simulate_from<A: AeroModel>(
 ) -> Simulation {
     let h = opt.dt;
     let nsteps = (opt.duration / h).round().max(1.0) as usize;
+    let t_end = nsteps as f64 * h;
+    let sample_dt = opt.sample_dt;
+    let planned = (t_end / sample_dt + 1e-9).floor() as usize + 1;
     let every = opt.output_every.max(1);
-    let mut series = TimeSeries::default();
-    let cap = nsteps / every + 1;
-    for v in [
-        &mut series.t,
-        &mut series.plunge_hb,
-        &mut series.plunge_mm,
-        &mut series.pitch_deg,
-        &mut series.incidence_deg,
-        &mut series.alpha_deg,
-        &mut series.plunge_rate_mm_s,
-        &mut series.pitch_rate_deg_s,
-        &mut series.cl,
-        &mut series.cm_ea,
-        &mut series.cn,
-        &mut series.cn_prime,
-        &mut series.f_a,
-        &mut series.tau_v,
-    ] {
-        v.reserve(cap);
-    }
-    series.phase.reserve(cap);
-
-    let mut y = y0;
-    let mut mode = mode0;
-    let mut stepper = Stepper::new(sys, h, opt.scheme, &mode);
-    let mut n1 = [0.0; MAX_STATES];
-    let mut ev = stepper.nonlinear(&y, &mode, &mut n1);
-    // Settle the mode at t = 0 with the true alpha' (the sign test needs it).
-    if sys
-        .aero
-        .update_mode(&y[N_STRUCT..], &ev.input, &mut mode, 0.0)
-    {
-        stepper.set_mode(&mode);
-        ev = stepper.nonlinear(&y, &mode, &mut n1);
-    }
-    series.push(0.0, sys, &y, &mode, &ev);
-    let n = sys.n_states();
-    let mut diverged = false;
-    let mut steps = 0;
-    for k in 1..=nsteps {
-        let y_new = stepper.step(&y, &n1, &mode);
-        if !y_new[..n].iter().all(|v| v.is_finite())
-            || y_new[1].abs() > opt.max_pitch
-            || y_new[0].abs() > opt.max_plunge
-        {
-            diverged = true;
-            break;
-        }
-        y = y_new;
-        // Flush values below 1e-250 to zero: a long decay would otherwise reach subnormal
-        // numbers, whose arithmetic is ~25x slower; the change is far below any tolerance.
-        for v in y[..n].iter_mut() {
-            if v.abs() < 1e-250 {
-                *v = 0.0;
-            }
-        }
-        steps = k;
-        // Loads and alpha' at the step's end with the step's (advanced) mode, then the mode
-        // update from the step's start over dt = h (it advances tau_v itself).
-        ev = stepper.nonlinear(&y, &sys.aero.advance(&mode, h), &mut n1);
-        if sys
-            .aero
-            .update_mode(&y[N_STRUCT..], &ev.input, &mut mode, h)
-        {
-            stepper.set_mode(&mode);
-            ev = stepper.nonlinear(&y, &mode, &mut n1);
-        }
-        if k % every == 0 {
-            series.push(k as f64 * h, sys, &y, &mode, &ev);
-        }
-    }
-    let summary = summarize(&series, opt.settle_fraction, diverged);
-    Simulation {
+    let series = opt.store_series.then(|| {
+        let mut s = TimeSeries::default();
+        s.reserve(planned / every + 1);
+        s
+    });
+    let mut rec = Recorder {
+        sys,
+        sample_dt,
+        next: 0,
+        planned,
+        every,
+        builder: SummaryBuilder::new(planned, opt.settle_fraction),
         series,
+    };
+    let mut it = Integrator::new(sys, h, opt.scheme, y0, mode0);
+    it.set_event_location(opt.event_location);
+    let (y, mode, ev) = (*it.state(), *it.mode(), *it.eval());
+    rec.sample(0, 0.0, &y, &mode, Some(&ev));
+    rec.next = 1;
+    let (max_pitch, max_plunge) = (opt.max_pitch, opt.max_plunge);
+    let result = it.advance_to(
+        t_end,
+        |y| y[1].abs() <= max_pitch && y[0].abs() <= max_plunge,
+        |seg| rec.segment(seg),
+    );
+    let diverged = result.is_err();
+    let steps = ((it.time() / h) + 1e-9).floor() as usize;
+    let summary = rec.builder.finish(diverged);
+    Simulation {
+        series: rec.series.unwrap_or_default(),
         summary,
-        steps,
-        final_state: y,
+        steps: steps.min(nsteps),
+        final_state: *it.state(),
+        work: it.stats(),
     }
 }
 
@@ -476,10 +1185,11 @@ mod tests {
 
     #[test]
     fn etd_coefficients_reduce_to_rk4_weights_when_l_is_zero() {
-        let c = Coef::new(0.0, 0.1);
-        assert!((c.f1 - 0.1 / 6.0).abs() < 1e-15);
-        assert!((c.f2 - 0.1 / 6.0).abs() < 1e-15);
-        assert!((c.f3 - 0.1 / 6.0).abs() < 1e-15);
-        assert!((c.p2 - 0.05).abs() < 1e-15);
+        for c in [Coef::new(0.0, 0.1), Coef::new(1e-300, 0.1)] {
+            assert!((c.f1 - 0.1 / 6.0).abs() < 1e-15);
+            assert!((c.f2 - 0.1 / 6.0).abs() < 1e-15);
+            assert!((c.f3 - 0.1 / 6.0).abs() < 1e-15);
+            assert!((c.p2 - 0.05).abs() < 1e-15);
+        }
     }
 }

@@ -424,6 +424,7 @@ impl Model {
         SimOptions {
             dt: s.dt_s,
             duration: s.duration_s,
+            sample_dt: s.sample_dt_s,
             output_every: s.output_every,
             settle_fraction: s.settle_fraction,
             initial: Initial {
@@ -453,6 +454,16 @@ impl Model {
         }
         if opt.duration / opt.dt > 1e8 {
             return Err(Error::invalid("dt", "more than 1e8 steps requested"));
+        }
+        if !(opt.sample_dt.is_finite() && opt.sample_dt > 0.0 && opt.duration / opt.sample_dt <= 1e8)
+        {
+            return Err(Error::invalid(
+                "sample_dt",
+                format!(
+                    "need sample_dt > 0 s and at most 1e8 samples, got sample_dt = {} s",
+                    opt.sample_dt
+                ),
+            ));
         }
         let sys = self.system(speed, preset_deg)?;
         Ok(integrate::simulate(&sys, opt))

@@ -15,10 +15,185 @@
 //! * `lco` – the envelope is steady and the cycle amplitudes repeat with a period of 1 to 4
 //!   cycles within 3 %;
 //! * `irregular` – steady envelope but no such repetition (or too few cycles to tell).
+//!
+//! # Streaming
+//!
+//! [`SummaryBuilder`] computes the summary sample by sample, in memory that does not grow with
+//! the length of the run: the window statistics are running sums and extremes; the dominant
+//! frequency and the cycles come from a buffer of at most [`SUMMARY_BUFFER`] entries of the
+//! settled window — every `D`-th sample, `D = ceil(window samples / SUMMARY_BUFFER)`, with the
+//! exact maximum and minimum of each block of `D` samples, so cycle amplitudes stay exact; the
+//! stall events are counted as they happen. [`summarize`] feeds a stored [`TimeSeries`] to the
+//! same builder, so both paths give the same summary.
 
-use crate::integrate::TimeSeries;
+use crate::aero::FlowPhase;
 use realfft::RealFftPlanner;
 use serde::{Deserialize, Serialize};
+
+/// Largest number of entries of the settled-window buffer of [`SummaryBuilder`] (the spectrum
+/// and the cycles are computed from it).
+pub const SUMMARY_BUFFER: usize = 4096;
+
+/// Values at one instant of a simulation: one row of a [`TimeSeries`]. Angles in degrees.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Sample {
+    /// Time (s).
+    pub t: f64,
+    /// Plunge `hb` (dimensionless, positive down).
+    pub plunge_hb: f64,
+    /// Plunge `h` (mm, positive down).
+    pub plunge_mm: f64,
+    /// Structural pitch `tb` (deg).
+    pub pitch_deg: f64,
+    /// Incidence `theta = tb + theta_p` (deg).
+    pub incidence_deg: f64,
+    /// Angle of attack `alpha` (deg).
+    pub alpha_deg: f64,
+    /// Plunge rate `h'` (mm/s).
+    pub plunge_rate_mm_s: f64,
+    /// Pitch rate `tb'` (deg/s).
+    pub pitch_rate_deg_s: f64,
+    /// Lift coefficient.
+    pub cl: f64,
+    /// Moment coefficient about the elastic axis.
+    pub cm_ea: f64,
+    /// Normal-force coefficient.
+    pub cn: f64,
+    /// Lagged normal-force coefficient Cn'.
+    pub cn_prime: f64,
+    /// Delayed separation point `f_a`.
+    pub f_a: f64,
+    /// Vortex time `tau_v` (semichords).
+    pub tau_v: f64,
+    /// Flow phase code (0 attached, 1 vortex shedding, 2 reattachment).
+    pub phase: u8,
+}
+
+/// Entry into a flow phase of the dynamic-stall model, at the located switch time.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct FlowEvent {
+    /// Time (s).
+    pub t_s: f64,
+    /// The phase entered (vortex shedding or reattachment).
+    pub phase: FlowPhase,
+    /// Incidence there (deg).
+    pub incidence_deg: f64,
+    /// Angle of attack there (deg).
+    pub alpha_deg: f64,
+}
+
+/// Time series of a simulation (one entry per stored sample). Angles in degrees.
+#[derive(Debug, Clone, Default, Serialize)]
+pub struct TimeSeries {
+    /// Time (s).
+    pub t: Vec<f64>,
+    /// Plunge `hb` (dimensionless, positive down).
+    pub plunge_hb: Vec<f64>,
+    /// Plunge `h` (mm, positive down).
+    pub plunge_mm: Vec<f64>,
+    /// Structural pitch `tb` (deg).
+    pub pitch_deg: Vec<f64>,
+    /// Incidence `theta = tb + theta_p` (deg).
+    pub incidence_deg: Vec<f64>,
+    /// Angle of attack `alpha` (deg).
+    pub alpha_deg: Vec<f64>,
+    /// Plunge rate `h'` (mm/s).
+    pub plunge_rate_mm_s: Vec<f64>,
+    /// Pitch rate `tb'` (deg/s).
+    pub pitch_rate_deg_s: Vec<f64>,
+    /// Lift coefficient.
+    pub cl: Vec<f64>,
+    /// Moment coefficient about the elastic axis.
+    pub cm_ea: Vec<f64>,
+    /// Normal-force coefficient.
+    pub cn: Vec<f64>,
+    /// Lagged normal-force coefficient Cn'.
+    pub cn_prime: Vec<f64>,
+    /// Delayed separation point `f_a`.
+    pub f_a: Vec<f64>,
+    /// Vortex time `tau_v` (semichords).
+    pub tau_v: Vec<f64>,
+    /// Flow phase code (0 attached, 1 vortex shedding, 2 reattachment).
+    pub phase: Vec<u8>,
+    /// Entries into the vortex-shedding and reattachment phases at their located times (not
+    /// a column: the switches fall between samples).
+    pub flow_events: Vec<FlowEvent>,
+}
+
+impl TimeSeries {
+    /// The float columns with their names (units in the names), in a fixed order: what
+    /// `timeseries.csv` holds besides the flow phase.
+    pub fn columns(&self) -> [(&'static str, &[f64]); 14] {
+        [
+            ("t_s", &self.t),
+            ("plunge_hb", &self.plunge_hb),
+            ("plunge_mm", &self.plunge_mm),
+            ("pitch_deg", &self.pitch_deg),
+            ("incidence_deg", &self.incidence_deg),
+            ("alpha_deg", &self.alpha_deg),
+            ("plunge_rate_mm_s", &self.plunge_rate_mm_s),
+            ("pitch_rate_deg_s", &self.pitch_rate_deg_s),
+            ("cl", &self.cl),
+            ("cm_ea", &self.cm_ea),
+            ("cn", &self.cn),
+            ("cn_prime", &self.cn_prime),
+            ("f_a", &self.f_a),
+            ("tau_v", &self.tau_v),
+        ]
+    }
+
+    /// Number of samples.
+    pub fn len(&self) -> usize {
+        self.t.len()
+    }
+
+    /// True if empty.
+    pub fn is_empty(&self) -> bool {
+        self.t.is_empty()
+    }
+
+    /// Reserve room for `n` more samples in every column.
+    pub fn reserve(&mut self, n: usize) {
+        for v in [
+            &mut self.t,
+            &mut self.plunge_hb,
+            &mut self.plunge_mm,
+            &mut self.pitch_deg,
+            &mut self.incidence_deg,
+            &mut self.alpha_deg,
+            &mut self.plunge_rate_mm_s,
+            &mut self.pitch_rate_deg_s,
+            &mut self.cl,
+            &mut self.cm_ea,
+            &mut self.cn,
+            &mut self.cn_prime,
+            &mut self.f_a,
+            &mut self.tau_v,
+        ] {
+            v.reserve(n);
+        }
+        self.phase.reserve(n);
+    }
+
+    /// Append one sample.
+    pub fn push(&mut self, s: &Sample) {
+        self.t.push(s.t);
+        self.plunge_hb.push(s.plunge_hb);
+        self.plunge_mm.push(s.plunge_mm);
+        self.pitch_deg.push(s.pitch_deg);
+        self.incidence_deg.push(s.incidence_deg);
+        self.alpha_deg.push(s.alpha_deg);
+        self.plunge_rate_mm_s.push(s.plunge_rate_mm_s);
+        self.pitch_rate_deg_s.push(s.pitch_rate_deg_s);
+        self.cl.push(s.cl);
+        self.cm_ea.push(s.cm_ea);
+        self.cn.push(s.cn);
+        self.cn_prime.push(s.cn_prime);
+        self.f_a.push(s.f_a);
+        self.tau_v.push(s.tau_v);
+        self.phase.push(s.phase);
+    }
+}
 
 /// Class of a response.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -78,6 +253,23 @@ pub struct Summary {
     pub growth_rate_per_s: Option<f64>,
     /// Number of complete cycles in the window.
     pub cycles: usize,
+    /// Dynamic-stall events and incidence in the window.
+    pub stall: StallSummary,
+}
+
+/// Dynamic-stall events in the summary window, at their located times.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct StallSummary {
+    /// Largest `|incidence|` over the window's samples (deg); `None` without an incidence.
+    pub incidence_max_abs_deg: Option<f64>,
+    /// Entries into the vortex-shedding phase.
+    pub vortex_onsets: usize,
+    /// Mean `|incidence|` at those entries (deg).
+    pub vortex_incidence_abs_mean_deg: Option<f64>,
+    /// Entries into the reattachment phase.
+    pub reattachments: usize,
+    /// Mean `|incidence|` at those entries (deg).
+    pub reattachment_incidence_abs_mean_deg: Option<f64>,
 }
 
 fn stats(x: &[f64]) -> (f64, f64, f64) {
@@ -106,6 +298,20 @@ pub struct Cycle {
 /// Cycles of `x(t)` delimited by upward crossings of its mean (hysteresis 10 % of half range).
 pub fn cycles(t: &[f64], x: &[f64]) -> Vec<Cycle> {
     let (mean, hi, lo) = stats(x);
+    cycles_of(t, x, x, x, mean, hi, lo)
+}
+
+/// Cycles of a signal given as samples `x` at times `t` with the extremes `hi`, `lo` of the
+/// signal over each sample's block (equal to `x` for a plain signal), and its mean and range.
+fn cycles_of(
+    t: &[f64],
+    x: &[f64],
+    bhi: &[f64],
+    blo: &[f64],
+    mean: f64,
+    hi: f64,
+    lo: f64,
+) -> Vec<Cycle> {
     let band = 0.1 * 0.5 * (hi - lo);
     let mut out = Vec::new();
     if band.is_nan() || band <= 0.0 {
@@ -122,7 +328,8 @@ pub fn cycles(t: &[f64], x: &[f64]) -> Vec<Cycle> {
         if armed && s0 < 0.0 && s1 >= 0.0 {
             let tc = t[i - 1] + (t[i] - t[i - 1]) * (-s0) / (s1 - s0);
             if let Some((tp, ip)) = last {
-                let (_, h, l) = stats(&x[ip..=i]);
+                let h = bhi[ip..=i].iter().fold(f64::NEG_INFINITY, |a, &b| a.max(b));
+                let l = blo[ip..=i].iter().fold(f64::INFINITY, |a, &b| a.min(b));
                 out.push(Cycle {
                     t_mid: 0.5 * (tp + tc),
                     period: tc - tp,
@@ -269,9 +476,27 @@ pub struct StallEvents {
     pub reattachment_alpha_deg: Vec<f64>,
 }
 
-/// Collect the stall events of `ts` after `t_from` (s).
+/// Collect the stall events of `ts` after `t_from` (s): the located events
+/// ([`TimeSeries::flow_events`]) if the series has them, else the samples where the phase
+/// column changes.
 pub fn stall_events(ts: &TimeSeries, t_from: f64) -> StallEvents {
     let mut ev = StallEvents::default();
+    if !ts.flow_events.is_empty() {
+        for e in ts.flow_events.iter().filter(|e| e.t_s >= t_from) {
+            match e.phase {
+                FlowPhase::VortexShedding => {
+                    ev.vortex_incidence_deg.push(e.incidence_deg);
+                    ev.vortex_alpha_deg.push(e.alpha_deg);
+                }
+                FlowPhase::Reattachment => {
+                    ev.reattachment_incidence_deg.push(e.incidence_deg);
+                    ev.reattachment_alpha_deg.push(e.alpha_deg);
+                }
+                FlowPhase::Attached => {}
+            }
+        }
+        return ev;
+    }
     for i in 1..ts.len() {
         if ts.t[i] < t_from || ts.phase[i] == ts.phase[i - 1] {
             continue;
@@ -291,50 +516,219 @@ pub fn stall_events(ts: &TimeSeries, t_from: f64) -> StallEvents {
     ev
 }
 
-/// Summarise a time series over its last `settle_fraction`.
+/// Running mean and extremes of two signals.
+#[derive(Debug, Clone, Copy)]
+struct Acc {
+    n: usize,
+    sum: [f64; 2],
+    hi: [f64; 2],
+    lo: [f64; 2],
+    t_first: f64,
+    t_last: f64,
+}
+
+impl Acc {
+    fn new() -> Self {
+        Self {
+            n: 0,
+            sum: [0.0; 2],
+            hi: [f64::NEG_INFINITY; 2],
+            lo: [f64::INFINITY; 2],
+            t_first: 0.0,
+            t_last: 0.0,
+        }
+    }
+
+    #[inline]
+    fn add(&mut self, t: f64, v: [f64; 2]) {
+        if self.n == 0 {
+            self.t_first = t;
+        }
+        self.t_last = t;
+        self.n += 1;
+        for k in 0..2 {
+            self.sum[k] += v[k];
+            self.hi[k] = self.hi[k].max(v[k]);
+            self.lo[k] = self.lo[k].min(v[k]);
+        }
+    }
+
+    fn mean(&self, k: usize) -> f64 {
+        self.sum[k] / self.n.max(1) as f64
+    }
+}
+
+/// Streaming computation of a [`Summary`] over the last `settle_fraction` of `planned`
+/// samples (see the module documentation): feed the samples in time order with
+/// [`SummaryBuilder::push`] and the flow-phase entries with [`SummaryBuilder::flow_event`],
+/// then [`SummaryBuilder::finish`]. Memory is bounded by [`SUMMARY_BUFFER`].
+#[derive(Debug, Clone)]
+pub struct SummaryBuilder {
+    start: usize,
+    dec: usize,
+    index: usize,
+    whole: Acc,
+    win: Acc,
+    inc_max: f64,
+    bt: Vec<f64>,
+    bx: Vec<f64>,
+    bhi: Vec<f64>,
+    blo: Vec<f64>,
+    fill: usize,
+    vortex: (usize, f64),
+    reattach: (usize, f64),
+}
+
+impl SummaryBuilder {
+    /// A builder for a run of `planned` samples whose summary covers the last
+    /// `settle_fraction` of them.
+    pub fn new(planned: usize, settle_fraction: f64) -> Self {
+        let start = ((1.0 - settle_fraction.clamp(0.0, 1.0)) * planned as f64).floor() as usize;
+        let start = start.min(planned.saturating_sub(2));
+        let n_win = planned - start;
+        let dec = n_win.div_ceil(SUMMARY_BUFFER).max(1);
+        let cap = n_win.div_ceil(dec) + 1;
+        Self {
+            start,
+            dec,
+            index: 0,
+            whole: Acc::new(),
+            win: Acc::new(),
+            inc_max: f64::NEG_INFINITY,
+            bt: Vec::with_capacity(cap),
+            bx: Vec::with_capacity(cap),
+            bhi: Vec::with_capacity(cap),
+            blo: Vec::with_capacity(cap),
+            fill: 0,
+            vortex: (0, 0.0),
+            reattach: (0, 0.0),
+        }
+    }
+
+    /// Add the next sample: time (s), structural pitch (deg), plunge (mm) and incidence (deg;
+    /// NaN if unknown).
+    #[inline]
+    pub fn push(&mut self, t: f64, pitch_deg: f64, plunge_mm: f64, incidence_deg: f64) {
+        self.whole.add(t, [pitch_deg, plunge_mm]);
+        if self.index >= self.start {
+            self.win.add(t, [pitch_deg, plunge_mm]);
+            self.inc_max = self.inc_max.max(incidence_deg.abs());
+            if self.fill == 0 {
+                self.bt.push(t);
+                self.bx.push(pitch_deg);
+                self.bhi.push(pitch_deg);
+                self.blo.push(pitch_deg);
+            } else if let (Some(h), Some(l)) = (self.bhi.last_mut(), self.blo.last_mut()) {
+                *h = h.max(pitch_deg);
+                *l = l.min(pitch_deg);
+            }
+            self.fill = (self.fill + 1) % self.dec;
+        }
+        self.index += 1;
+    }
+
+    /// Record an entry into a flow phase (counted if it falls in the window, i.e. at or after
+    /// the window's first sample).
+    pub fn flow_event(&mut self, e: &FlowEvent) {
+        if self.win.n == 0 || e.t_s < self.win.t_first {
+            return;
+        }
+        let acc = match e.phase {
+            FlowPhase::VortexShedding => &mut self.vortex,
+            FlowPhase::Reattachment => &mut self.reattach,
+            FlowPhase::Attached => return,
+        };
+        acc.0 += 1;
+        acc.1 += e.incidence_deg.abs();
+    }
+
+    /// The summary; `diverged` if the run stopped early. If it stopped before the window
+    /// began, the statistics are those of the whole run (no cycles, no frequency).
+    pub fn finish(self, diverged: bool) -> Summary {
+        let mean_of = |(n, s): (usize, f64)| (n > 0).then(|| s / n as f64);
+        let stall = StallSummary {
+            incidence_max_abs_deg: self.inc_max.is_finite().then_some(self.inc_max),
+            vortex_onsets: self.vortex.0,
+            vortex_incidence_abs_mean_deg: mean_of(self.vortex),
+            reattachments: self.reattach.0,
+            reattachment_incidence_abs_mean_deg: mean_of(self.reattach),
+        };
+        let in_window = self.win.n > 0;
+        let a = if in_window { self.win } else { self.whole };
+        let (pm, ph, pl) = (a.mean(0), a.hi[0], a.lo[0]);
+        let (hm, hh, hl) = (a.mean(1), a.hi[1], a.lo[1]);
+        let (cyc, frequency) = if in_window {
+            let nb = self.bt.len();
+            let fs = if nb > 1 {
+                (nb - 1) as f64 / (self.bt[nb - 1] - self.bt[0])
+            } else {
+                1.0
+            };
+            (
+                cycles_of(&self.bt, &self.bx, &self.bhi, &self.blo, pm, ph, pl),
+                dominant_frequency(&self.bx, fs),
+            )
+        } else {
+            (Vec::new(), None)
+        };
+        let sigma = growth_rate(&cyc);
+        let response = classify(
+            diverged || !in_window,
+            ph - pl,
+            hh - hl,
+            &self.bhi,
+            &self.blo,
+            &cyc,
+            sigma,
+        );
+        Summary {
+            response,
+            window_s: [a.t_first, a.t_last],
+            pitch_mean_deg: pm,
+            pitch_pp_deg: ph - pl,
+            pitch_max_deg: ph,
+            pitch_min_deg: pl,
+            plunge_mean_mm: hm,
+            plunge_pp_mm: hh - hl,
+            plunge_max_mm: hh,
+            plunge_min_mm: hl,
+            frequency_hz: frequency,
+            growth_rate_per_s: sigma,
+            cycles: cyc.len(),
+            stall,
+        }
+    }
+}
+
+/// Summarise a time series over its last `settle_fraction` (the same computation as the
+/// streaming [`SummaryBuilder`] of a simulation; columns the series lacks count as unknown).
 pub fn summarize(ts: &TimeSeries, settle_fraction: f64, diverged: bool) -> Summary {
     let n = ts.len();
-    let start = ((1.0 - settle_fraction.clamp(0.0, 1.0)) * n as f64).floor() as usize;
-    let start = start.min(n.saturating_sub(2));
-    let t = &ts.t[start..];
-    let p = &ts.pitch_deg[start..];
-    let h = &ts.plunge_mm[start..];
-    let (pm, ph, pl) = stats(p);
-    let (hm, hh, hl) = stats(h);
-    let fs = if t.len() > 1 {
-        (t.len() - 1) as f64 / (t[t.len() - 1] - t[0])
-    } else {
-        1.0
-    };
-    let cyc = cycles(t, p);
-    let sigma = growth_rate(&cyc);
-    let frequency = dominant_frequency(p, fs);
-    let response = classify(diverged, ph - pl, hh - hl, p, &cyc, sigma);
-    Summary {
-        response,
-        window_s: [
-            t.first().copied().unwrap_or(0.0),
-            t.last().copied().unwrap_or(0.0),
-        ],
-        pitch_mean_deg: pm,
-        pitch_pp_deg: ph - pl,
-        pitch_max_deg: ph,
-        pitch_min_deg: pl,
-        plunge_mean_mm: hm,
-        plunge_pp_mm: hh - hl,
-        plunge_max_mm: hh,
-        plunge_min_mm: hl,
-        frequency_hz: frequency,
-        growth_rate_per_s: sigma,
-        cycles: cyc.len(),
+    let mut b = SummaryBuilder::new(n, settle_fraction);
+    let col = |v: &Vec<f64>, i: usize| v.get(i).copied().unwrap_or(f64::NAN);
+    let mut events = ts.flow_events.iter().peekable();
+    for i in 0..n {
+        let t = ts.t[i];
+        b.push(
+            t,
+            col(&ts.pitch_deg, i),
+            col(&ts.plunge_mm, i),
+            col(&ts.incidence_deg, i),
+        );
+        let t_next = ts.t.get(i + 1).copied().unwrap_or(f64::INFINITY);
+        while let Some(e) = events.next_if(|e| e.t_s < t_next) {
+            b.flow_event(e);
+        }
     }
+    b.finish(diverged)
 }
 
 fn classify(
     diverged: bool,
     pitch_pp: f64,
     plunge_pp: f64,
-    p: &[f64],
+    bhi: &[f64],
+    blo: &[f64],
     cyc: &[Cycle],
     sigma: Option<f64>,
 ) -> ResponseClass {
@@ -347,10 +741,13 @@ fn classify(
     }
     let (Some(sigma), true) = (sigma, cyc.len() >= 3) else {
         // Not oscillating: decaying if the second half moves much less than the first.
-        let mid = p.len() / 2;
-        let (_, h1, l1) = stats(&p[..mid]);
-        let (_, h2, l2) = stats(&p[mid..]);
-        return if (h2 - l2) < 0.5 * (h1 - l1) {
+        let mid = bhi.len() / 2;
+        let range = |a: usize, b: usize| {
+            let h = bhi[a..b].iter().fold(f64::NEG_INFINITY, |x, &y| x.max(y));
+            let l = blo[a..b].iter().fold(f64::INFINITY, |x, &y| x.min(y));
+            h - l
+        };
+        return if range(mid, bhi.len()) < 0.5 * range(0, mid) {
             ResponseClass::Decaying
         } else {
             ResponseClass::Irregular

@@ -131,10 +131,6 @@ pub fn speed_range(a: f64, b: f64, step: f64) -> Vec<f64> {
     (0..=n).map(|i| a + i as f64 * step).collect()
 }
 
-fn mean_abs(v: &[f64]) -> Option<f64> {
-    (!v.is_empty()).then(|| v.iter().map(|x| x.abs()).sum::<f64>() / v.len() as f64)
-}
-
 fn point(
     preset: f64,
     speed: f64,
@@ -142,13 +138,6 @@ fn point(
     sim: &crate::integrate::Simulation,
 ) -> SweepPoint {
     let s = &sim.summary;
-    let ts = &sim.series;
-    let ev = crate::response::stall_events(ts, s.window_s[0]);
-    let k0 = ts.t.partition_point(|&t| t < s.window_s[0]);
-    let inc_max = ts.incidence_deg[k0..]
-        .iter()
-        .map(|x| x.abs())
-        .fold(f64::NEG_INFINITY, f64::max);
     SweepPoint {
         preset_deg: preset,
         speed_m_s: speed,
@@ -161,9 +150,17 @@ fn point(
         plunge_mean_mm: s.plunge_mean_mm,
         frequency_hz: s.frequency_hz,
         response: s.response,
-        incidence_max_deg: inc_max,
-        vortex_incidence_deg: mean_abs(&ev.vortex_incidence_deg),
-        reattachment_incidence_deg: mean_abs(&ev.reattachment_incidence_deg),
+        incidence_max_deg: s.stall.incidence_max_abs_deg.unwrap_or(0.0),
+        vortex_incidence_deg: s.stall.vortex_incidence_abs_mean_deg,
+        reattachment_incidence_deg: s.stall.reattachment_incidence_abs_mean_deg,
+    }
+}
+
+/// The options without a stored series: sweep points need the streaming summary only.
+fn summary_only(sim: &SimOptions) -> SimOptions {
+    SimOptions {
+        store_series: false,
+        ..*sim
     }
 }
 
@@ -187,7 +184,7 @@ fn run_branch(
                 sys.initial_state(i.hb, i.tb, i.hbd, i.tbd)
             }
         };
-        let r = simulate_from(&sys, sim, y0, mode0);
+        let r = simulate_from(&sys, &summary_only(sim), y0, mode0);
         // A branch carries an oscillation; where the previous point came to rest (or blew up)
         // the next one is disturbed again, as an experimenter would.
         carry = if matches!(
@@ -262,8 +259,9 @@ pub fn onset_by_simulation(
     resolution: f64,
     sim: &SimOptions,
 ) -> Result<Option<f64>> {
+    let sim = summary_only(sim);
     let osc = |u: f64| -> Result<bool> {
-        let r = model.simulate(u, preset, sim)?;
+        let r = model.simulate(u, preset, &sim)?;
         Ok(r.summary.response != ResponseClass::Decaying)
     };
     if !osc(hi)? {

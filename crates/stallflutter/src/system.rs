@@ -92,23 +92,52 @@ impl<A: AeroModel> System<A> {
 
     /// Right-hand side `y' = f(y)` with the discrete mode frozen; writes `dy` (first
     /// [`System::n_states`] entries) and returns the loads and motion.
+    ///
+    /// One pass: kinematics, then the model's loads and derivatives together
+    /// ([`AeroModel::evaluate`]), the structural accelerations solved in between (they give
+    /// `alpha'`).
     #[inline]
     pub fn rhs(&self, y: &StateVec, mode: &A::Mode, branch: Branch, dy: &mut StateVec) -> Eval {
-        let (alpha, q) = self.kinematics(y);
-        let x = &y[N_STRUCT..];
-        let mut loads = self.aero.loads(x, alpha, q, mode, branch);
+        let linear = self.aero.linear_kinematics();
+        let r = self.plunge_rate(y[2], y[3]) / self.speed;
+        let alpha = y[1] + self.preset + if linear { r } else { r.atan() };
+        let q = y[3] * self.section.chord / self.speed;
         let am = self.aero.added_mass();
-        let acc = if am == [[0.0; 2]; 2] {
-            self.section
-                .accelerations(y[0], y[1], y[2], y[3], loads.cl, loads.cm_ea, self.speed)
-        } else {
-            let acc = self.section.accelerations_with_added_mass(
-                [y[0], y[1], y[2], y[3]],
-                loads.cl,
-                loads.cm_ea,
-                self.speed,
-                &am,
-            );
+        let plain = am == [[0.0; 2]; 2];
+        let mut acc = [0.0; 2];
+        let (mut loads, alpha_dot) = {
+            let (x, dx) = (&y[N_STRUCT..], &mut dy[N_STRUCT..]);
+            let acc = &mut acc;
+            self.aero.evaluate(
+                x,
+                alpha,
+                q,
+                mode,
+                branch,
+                |l: &AeroLoads| {
+                    *acc = if plain {
+                        self.section
+                            .accelerations(y[0], y[1], y[2], y[3], l.cl, l.cm_ea, self.speed)
+                    } else {
+                        self.section.accelerations_with_added_mass(
+                            [y[0], y[1], y[2], y[3]],
+                            l.cl,
+                            l.cm_ea,
+                            self.speed,
+                            &am,
+                        )
+                    };
+                    let r_dot = self.plunge_rate(acc[0], acc[1]) / self.speed;
+                    if linear {
+                        y[3] + r_dot
+                    } else {
+                        y[3] + r_dot / (1.0 + r * r)
+                    }
+                },
+                dx,
+            )
+        };
+        if !plain {
             // Report the total loads: [-Cl; 2 Cm_ea] gains -A acc.
             let dcl = am[0][0] * acc[0] + am[0][1] * acc[1];
             let dcm = -0.5 * (am[1][0] * acc[0] + am[1][1] * acc[1]);
@@ -116,27 +145,19 @@ impl<A: AeroModel> System<A> {
             loads.cn += dcl;
             loads.cm_ea += dcm;
             loads.cm += dcm - (self.section.x_ea - 0.25) * dcl;
-            acc
-        };
+        }
         dy[0] = y[2];
         dy[1] = y[3];
         dy[2] = acc[0];
         dy[3] = acc[1];
-        let r = self.plunge_rate(y[2], y[3]) / self.speed;
-        let r_dot = self.plunge_rate(acc[0], acc[1]) / self.speed;
-        let alpha_dot = if self.aero.linear_kinematics() {
-            y[3] + r_dot
-        } else {
-            y[3] + r_dot / (1.0 + r * r)
-        };
-        let input = AeroInput {
-            alpha,
-            q,
-            alpha_dot,
-        };
-        self.aero
-            .derivatives(x, &input, mode, branch, &mut dy[N_STRUCT..]);
-        Eval { loads, input }
+        Eval {
+            loads,
+            input: AeroInput {
+                alpha,
+                q,
+                alpha_dot,
+            },
+        }
     }
 
     /// Diagonal of the linear decay part of `f` (zero for the structure), 1/s.

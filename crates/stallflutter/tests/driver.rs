@@ -134,11 +134,11 @@ fn small_amplitude_attached_loop_follows_the_linear_frequency_response() {
 #[test]
 fn a_cycle_compared_with_its_own_digitized_loop_has_small_errors() {
     use stallflutter::driver::{compare, FrameConditions, MeasuredFrame};
-    // Deep-stall cycle "digitized" like the NASA frames: every 80th sample, in loop order,
-    // starting mid-downstroke, as (alpha, C) points and as (phase, C) points.
+    // Deep-stall cycle "digitized" like the NASA frames: 80 samples 4.5 deg of phase apart, in
+    // loop order, starting mid-downstroke, as (alpha, C) points and as (phase, C) points.
     let c = run(AeroKind::Bl, 0.301, 0.098, 12.0, 9.9, 0.25);
     let n = c.steps_per_cycle;
-    let idx: Vec<usize> = (0..n).step_by(80).map(|i| (i + n / 2) % n).collect();
+    let idx: Vec<usize> = (0..80).map(|m| (m * n / 80 + n / 2) % n).collect();
     let pick = |f: fn(&stallflutter::driver::CycleSample) -> (f64, f64)| -> Vec<(f64, f64)> {
         idx.iter().map(|&i| f(&c.samples[i])).collect()
     };

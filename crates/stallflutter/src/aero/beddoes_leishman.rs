@@ -9,15 +9,36 @@
 //!   and `f_b` from the Kirchhoff law (Eq. 15–19); `x12` is the leading-edge vortex lift
 //!   (Eq. 21–24).
 //! * A discrete flow phase (attached, vortex shedding, reattachment) switches the time
-//!   constants `T_f`, `T_v` and the break angle `alpha_1` (Eq. 25–28). It is held constant over
-//!   a time step and updated at step boundaries.
+//!   constants `T_f`, `T_v` and the break angle `alpha_1` (Eq. 25–28). The discrete state
+//!   ([`BlMode`]) changes only where one of the model's *guard functions*
+//!   ([`AeroModel::guards`]) changes sign: `|Cn'| = Cn1`, `alpha alpha' = 0`, `f_a = 0.7`,
+//!   `tau_v = T_vl, 2 T_vl`; the integrators locate those instants inside the step. The guards
+//!   also mark the kinks of the equations (`|Cn'|/Cn_alpha = alpha_1`, `|alpha| = alpha_1`,
+//!   `f_a = f_b`), so that no step straddles a point where the right-hand side is not smooth.
+//!
+//! State indices of the separated-flow states: [`X_CN_PRIME`] (`x9 = Cn'`), [`X_FA`]
+//! (`x10 = f_a`), [`X_FB`] (`x11 = f_b`), [`X_CNV`] (`x12 = Cn_v`).
 //!
 //! The `bl-attached` variant keeps only `x1..x8` (the paper's "linear aerodynamics":
 //! `Cl = Cn_p`, `Cm_ea = Cm_p + Cn_p (x_ea - 0.25)`).
 
-use super::{AeroDiagnostics, AeroInput, AeroLoads, AeroModel, Branch, FlowPhase};
+use super::{
+    AeroDiagnostics, AeroInput, AeroLoads, AeroModel, Branch, FlowPhase, Slaved, SlavedInput,
+    MAX_GUARDS,
+};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
+
+/// Index of `x9 = Cn'`, the lagged potential normal force (Eq. 13–14), in the BL state vector.
+pub const X_CN_PRIME: usize = 8;
+/// Index of `x10 = f_a`, the delayed separation point from `Cn'` (Eq. 17).
+pub const X_FA: usize = 9;
+/// Index of `x11 = f_b`, the separation point from the instantaneous `alpha` (Eq. 19).
+pub const X_FB: usize = 10;
+/// Index of `x12 = Cn_v`, the vortex lift (Eq. 21).
+pub const X_CNV: usize = 11;
+/// `f_a` at which reattachment completes and `T_f` returns to `T_f0` (Eq. 28).
+const F_REATTACHED: f64 = 0.7;
 
 /// Which states of the model are used.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -231,24 +252,27 @@ impl Default for BlOptions {
     }
 }
 
-/// Discrete state of the BL model, frozen during a time step.
+/// Discrete state of the BL model: constant between switches (see the module documentation).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BlMode {
     /// Flow phase.
     pub phase: FlowPhase,
-    /// Vortex counter `tau_v` (semichords) at the start of the step.
+    /// Vortex counter `tau_v` (semichords) when the mode was set; it advances at `2U/c` per
+    /// second while [`BlMode::tau_running`] ([`AeroModel::advance`]).
     pub tau_v: f64,
     /// Whether `tau_v` advances (at `2U/c` per second).
     pub tau_running: bool,
-    /// Separation-point lag `T_f` (semichords) for this step.
+    /// Sign test of Eq. 25–27, `alpha alpha' >= 0` (`|alpha|` increasing). Only the vortex
+    /// phase uses it; it is `true` in the other phases.
+    pub increasing: bool,
+    /// Separation-point lag `T_f` (semichords) in this mode.
     pub tf: f64,
-    /// Vortex decay `T_v` (semichords) for this step.
+    /// Vortex decay `T_v` (semichords) in this mode.
     pub tv: f64,
-    /// Break angle `alpha_1` (deg) for this step.
-    pub alpha1_deg: f64,
-    /// `Cv` is active (`tau_v <= 2 T_vl`).
+    /// `Cv` is active (`tau_v < 2 T_vl`).
     pub cv_active: bool,
-    /// Angle of attack at the last step boundary (rad), for [`AlphaRate::BackwardDifference`].
+    /// Angle of attack where the mode was last updated (rad), for
+    /// [`AlphaRate::BackwardDifference`].
     pub prev_alpha: f64,
 }
 
@@ -279,6 +303,21 @@ pub struct BeddoesLeishman {
     e1: f64,
     e2: f64,
     x_ea: f64,
+    /// `m` of `sin(pi f^m)` when it is a small positive integer (powered by multiplication).
+    m_int: Option<u32>,
+}
+
+/// Terms shared by the loads and the state derivatives at one instant.
+#[derive(Debug, Clone, Copy)]
+struct Terms {
+    loads: AeroLoads,
+    /// Potential normal force `Cn_p`.
+    cnp: f64,
+    /// Effective angle of attack `alpha_E` (rad).
+    ae: f64,
+    /// Kirchhoff factor `((1 + sqrt f_a)/2)^2` and its derivative in `f_a`.
+    kf: f64,
+    dkf: f64,
 }
 
 /// Kirchhoff separation point, Eq. 15 (angles in degrees).
@@ -355,6 +394,7 @@ impl BeddoesLeishman {
             mach: m,
             beta2,
             x_ea,
+            m_int: (p.m.fract() == 0.0 && (1.0..=16.0).contains(&p.m)).then_some(p.m as u32),
         }
     }
 
@@ -429,32 +469,45 @@ impl BeddoesLeishman {
         }
     }
 
-    /// Time constants and break angle of Eq. 25–28 for a phase, vortex time and sign test.
-    fn schedule(&self, phase: FlowPhase, tau_v: f64, s: bool, fa: f64) -> (f64, f64, f64) {
+    /// Time constants `(T_f, T_v)` (semichords) of Eq. 25–26 and 28 for a phase, vortex time
+    /// and sign test. The `tau_v` thresholds are `tau_v < T_vl`, `T_vl <= tau_v < 2 T_vl`,
+    /// `tau_v >= 2 T_vl` (the guards of [`AeroModel::guards`] switch there).
+    fn schedule(&self, phase: FlowPhase, tau_v: f64, s: bool, fa: f64) -> (f64, f64) {
         let p = &self.p;
         match phase {
             FlowPhase::VortexShedding => {
-                let (tf, tv) = if tau_v > 2.0 * p.tvl {
+                if tau_v >= 2.0 * p.tvl {
                     (4.0 * p.tf0, 0.9 * p.tv0)
                 } else if !s {
                     (0.5 * p.tf0, 0.5 * p.tv0)
-                } else if tau_v <= p.tvl {
+                } else if tau_v < p.tvl {
                     (p.tf0, p.tv0)
                 } else {
                     (p.tf0 / 3.0, 0.25 * p.tv0)
-                };
-                let a1 = if s {
-                    p.alpha1_deg
-                } else {
-                    p.alpha1_deg - (1.0 - fa).max(0.0).powf(0.25) * p.d_alpha1_deg
-                };
-                (tf, tv, a1)
+                }
             }
             FlowPhase::Reattachment => {
-                let tf = if fa >= 0.7 { p.tf0 } else { 2.0 * p.tf0 };
-                (tf, p.tv0, p.alpha1_deg)
+                let tf = if fa >= F_REATTACHED {
+                    p.tf0
+                } else {
+                    2.0 * p.tf0
+                };
+                (tf, p.tv0)
             }
-            FlowPhase::Attached => (p.tf0, p.tv0, p.alpha1_deg),
+            FlowPhase::Attached => (p.tf0, p.tv0),
+        }
+    }
+
+    /// Break angle `alpha_1` (deg) of Eq. 27 in `mode` at separation point `fa = x10`: lowered
+    /// by `(1 - f_a)^(1/4) d_alpha1` while the vortex phase has `|alpha|` decreasing, `alpha_10`
+    /// otherwise. It is a continuous function of the state within a mode.
+    #[inline]
+    pub fn alpha1_deg(&self, mode: &BlMode, fa: f64) -> f64 {
+        let p = &self.p;
+        if mode.phase == FlowPhase::VortexShedding && !mode.increasing {
+            p.alpha1_deg - (1.0 - fa).max(0.0).sqrt().sqrt() * p.d_alpha1_deg
+        } else {
+            p.alpha1_deg
         }
     }
 
@@ -467,21 +520,154 @@ impl BeddoesLeishman {
         fa: f64,
         alpha: f64,
     ) -> BlMode {
-        let (tf, tv, alpha1_deg) = self.schedule(phase, tau_v, s, fa);
+        // Only the vortex phase uses the sign test: a fixed value elsewhere keeps the mode
+        // constant while |alpha| turns in attached flow.
+        let s = s || phase != FlowPhase::VortexShedding;
+        let (tf, tv) = self.schedule(phase, tau_v, s, fa);
         BlMode {
             phase,
             tau_v,
             tau_running,
+            increasing: s,
             tf,
             tv,
-            alpha1_deg,
-            cv_active: tau_v <= 2.0 * self.p.tvl,
+            cv_active: tau_v < 2.0 * self.p.tvl,
             prev_alpha: alpha,
         }
     }
 
     fn full(&self) -> bool {
         self.opt.variant == BlVariant::Full
+    }
+
+    /// `f^m` of `sin(pi f^m)` (Eq. 20), by multiplication for integer `m`.
+    #[inline]
+    fn pow_m(&self, f: f64) -> f64 {
+        match self.m_int {
+            Some(1) => f,
+            Some(2) => f * f,
+            Some(3) => f * f * f,
+            Some(4) => {
+                let f2 = f * f;
+                f2 * f2
+            }
+            Some(k) => f.powi(k as i32),
+            None => f.powf(self.p.m),
+        }
+    }
+
+    /// Loads and the terms the derivatives share with them (Eq. 5, 12, 20–24, 29–31).
+    #[inline]
+    fn terms(&self, x: &[f64], alpha: f64, q: f64, mode: &BlMode, branch: Branch) -> Terms {
+        let (cnp, cmp) = self.potential(x, alpha, q);
+        let ae = self.alpha_e(x);
+        if !self.full() {
+            let cm_ea = cmp + cnp * (self.x_ea - 0.25);
+            return Terms {
+                loads: AeroLoads {
+                    cn: cnp,
+                    cm: cmp,
+                    ct: 0.0,
+                    cl: cnp,
+                    cm_ea,
+                },
+                cnp,
+                ae,
+                kf: 1.0,
+                dkf: 0.0,
+            };
+        }
+        let p = &self.p;
+        let fa = x[X_FA].clamp(0.0, 1.0);
+        let fb = x[X_FB].clamp(0.0, 1.0);
+        let fh = self.fhat(fa, fb, branch);
+        let sqrt_fa = fa.sqrt();
+        let sf = sqrt_fa.max(1e-6);
+        let hk = 0.5 * (1.0 + sf);
+        let (kf, dkf) = (hk * hk, hk / (2.0 * sf));
+        let cn_c = p.cn_alpha * ae;
+        let cnf = kf * cn_c;
+        let cmf = (p.k0 + p.k1 * (1.0 - fh) + p.k2 * (PI * self.pow_m(fh)).sin()) * cn_c + p.cm0;
+        let ctf = p.eta * p.cn_alpha * sqrt_fa * ae * ae;
+        let cnv = x[X_CNV];
+        let cmv = if cnv == 0.0 {
+            0.0
+        } else {
+            let tau = mode.tau_v.clamp(0.0, 2.0 * p.tvl);
+            -0.25 * (1.0 - (PI * tau / p.tvl).cos()) * cnv
+        };
+        let cn = cnp + cnf + cnv - cn_c;
+        let cm = cmp + cmf + cmv;
+        let ct = ctf;
+        let (sa, ca) = alpha.sin_cos();
+        let sign = if self.opt.lift_ct_plus { 1.0 } else { -1.0 };
+        let cl = cn * ca + sign * ct * sa;
+        let cm_ea = cn * (self.x_ea - 0.25) + cm;
+        Terms {
+            loads: AeroLoads {
+                cn,
+                cm,
+                ct,
+                cl,
+                cm_ea,
+            },
+            cnp,
+            ae,
+            kf,
+            dkf,
+        }
+    }
+
+    /// State derivatives from the shared terms (Eq. 6, 13, 16, 18, 21).
+    #[inline]
+    fn derivatives_from(
+        &self,
+        x: &[f64],
+        alpha: f64,
+        q: f64,
+        mode: &BlMode,
+        t: &Terms,
+        dx: &mut [f64],
+    ) {
+        let a = &self.a;
+        let u1 = alpha + 0.5 * q;
+        dx[0] = a[0] * x[0] + u1;
+        dx[1] = a[1] * x[1] + u1;
+        dx[2] = a[2] * x[2] + alpha;
+        dx[3] = a[3] * x[3] + q;
+        dx[4] = a[4] * x[4] + alpha;
+        dx[5] = a[5] * x[5] + alpha;
+        dx[6] = a[6] * x[6] + q;
+        dx[7] = a[7] * x[7] + q;
+        if !self.full() {
+            return;
+        }
+        let p = &self.p;
+        let w = self.w;
+        dx[X_CN_PRIME] = w * (t.cnp - x[X_CN_PRIME]) / p.tp;
+        let fa = x[X_FA];
+        let a1 = self.alpha1_deg(mode, fa);
+        dx[X_FA] = w * (self.f_of(x[X_CN_PRIME] / p.cn_alpha, a1) - fa) / mode.tf;
+        dx[X_FB] = w * 2.0 * (self.f_of(alpha, a1) - x[X_FB]) / p.tf0;
+        match self.opt.vortex_lift {
+            VortexLift::Increment => {
+                let cv_dot = if mode.cv_active {
+                    let ae_dot = self.e1 * dx[0] + self.e2 * dx[1];
+                    p.cn_alpha * ((1.0 - t.kf) * ae_dot - t.dkf * dx[X_FA] * t.ae)
+                } else {
+                    0.0
+                };
+                dx[X_CNV] = cv_dot - w * x[X_CNV] / mode.tv;
+            }
+            VortexLift::Lag => {
+                let cv = if mode.cv_active {
+                    p.cn_alpha * (1.0 - t.kf) * t.ae
+                } else {
+                    0.0
+                };
+                dx[X_CNV] = w * (cv - x[X_CNV]) / mode.tv;
+            }
+        }
     }
 }
 
@@ -509,7 +695,7 @@ impl AeroModel for BeddoesLeishman {
             return self.make_mode(FlowPhase::Attached, 0.0, false, true, 1.0, alpha);
         }
         let (cnp, _) = self.potential(x, alpha, 0.0);
-        x[8] = cnp;
+        x[X_CN_PRIME] = cnp;
         let stalled = cnp.abs() >= self.p.cn1;
         // A flow settled at a stalled incidence has long shed its vortex.
         let (phase, tau) = if stalled {
@@ -518,17 +704,19 @@ impl AeroModel for BeddoesLeishman {
             (FlowPhase::Attached, 0.0)
         };
         let mode = self.make_mode(phase, tau, stalled, true, 1.0, alpha);
-        x[9] = self.f_of(cnp / self.p.cn_alpha, mode.alpha1_deg);
-        x[10] = self.f_of(alpha, mode.alpha1_deg);
-        x[11] = 0.0;
-        let mode = self.make_mode(phase, tau, stalled, true, x[9], alpha);
+        let a1 = self.alpha1_deg(&mode, 1.0);
+        x[X_FA] = self.f_of(cnp / self.p.cn_alpha, a1);
+        x[X_FB] = self.f_of(alpha, a1);
+        x[X_CNV] = 0.0;
+        let mode = self.make_mode(phase, tau, stalled, true, x[X_FA], alpha);
         if self.opt.vortex_lift == VortexLift::Lag && mode.cv_active {
-            let (kf, _) = kirchhoff_factor(x[9]);
-            x[11] = self.p.cn_alpha * (1.0 - kf) * self.alpha_e(x);
+            let (kf, _) = kirchhoff_factor(x[X_FA]);
+            x[X_CNV] = self.p.cn_alpha * (1.0 - kf) * self.alpha_e(x);
         }
         mode
     }
 
+    #[inline]
     fn advance(&self, mode: &BlMode, elapsed: f64) -> BlMode {
         let mut m = *mode;
         if m.tau_running {
@@ -539,44 +727,7 @@ impl AeroModel for BeddoesLeishman {
 
     #[inline]
     fn loads(&self, x: &[f64], alpha: f64, q: f64, mode: &BlMode, branch: Branch) -> AeroLoads {
-        let (cnp, cmp) = self.potential(x, alpha, q);
-        let (sa, ca) = alpha.sin_cos();
-        if !self.full() {
-            let cm_ea = cmp + cnp * (self.x_ea - 0.25);
-            return AeroLoads {
-                cn: cnp,
-                cm: cmp,
-                ct: 0.0,
-                cl: cnp,
-                cm_ea,
-            };
-        }
-        let p = &self.p;
-        let ae = self.alpha_e(x);
-        let fa = x[9].clamp(0.0, 1.0);
-        let fb = x[10].clamp(0.0, 1.0);
-        let fh = self.fhat(fa, fb, branch);
-        let (kf, _) = kirchhoff_factor(fa);
-        let cn_c = p.cn_alpha * ae;
-        let cnf = kf * cn_c;
-        let cmf = (p.k0 + p.k1 * (1.0 - fh) + p.k2 * (PI * fh.powf(p.m)).sin()) * cn_c + p.cm0;
-        let ctf = p.eta * p.cn_alpha * fa.sqrt() * ae * ae;
-        let cnv = x[11];
-        let tau = mode.tau_v.clamp(0.0, 2.0 * p.tvl);
-        let cmv = -0.25 * (1.0 - (PI * tau / p.tvl).cos()) * cnv;
-        let cn = cnp + cnf + cnv - cn_c;
-        let cm = cmp + cmf + cmv;
-        let ct = ctf;
-        let sign = if self.opt.lift_ct_plus { 1.0 } else { -1.0 };
-        let cl = cn * ca + sign * ct * sa;
-        let cm_ea = cn * (self.x_ea - 0.25) + cm;
-        AeroLoads {
-            cn,
-            cm,
-            ct,
-            cl,
-            cm_ea,
-        }
+        self.terms(x, alpha, q, mode, branch).loads
     }
 
     #[inline]
@@ -588,60 +739,77 @@ impl AeroModel for BeddoesLeishman {
         branch: Branch,
         dx: &mut [f64],
     ) {
-        let _ = branch;
-        let (alpha, q) = (input.alpha, input.q);
-        let a = &self.a;
-        let u1 = alpha + 0.5 * q;
-        dx[0] = a[0] * x[0] + u1;
-        dx[1] = a[1] * x[1] + u1;
-        dx[2] = a[2] * x[2] + alpha;
-        dx[3] = a[3] * x[3] + q;
-        dx[4] = a[4] * x[4] + alpha;
-        dx[5] = a[5] * x[5] + alpha;
-        dx[6] = a[6] * x[6] + q;
-        dx[7] = a[7] * x[7] + q;
-        if !self.full() {
-            return;
-        }
-        let p = &self.p;
-        let w = self.w;
-        let (cnp, _) = self.potential(x, alpha, q);
-        dx[8] = w * (cnp - x[8]) / p.tp;
-        let fa = x[9];
-        dx[9] = w * (self.f_of(x[8] / p.cn_alpha, mode.alpha1_deg) - fa) / mode.tf;
-        dx[10] = w * 2.0 * (self.f_of(alpha, mode.alpha1_deg) - x[10]) / p.tf0;
-        let ae = self.alpha_e(x);
-        let (kf, dkf) = kirchhoff_factor(fa.clamp(0.0, 1.0));
-        match self.opt.vortex_lift {
-            VortexLift::Increment => {
-                let cv_dot = if mode.cv_active {
-                    let ae_dot = self.e1 * dx[0] + self.e2 * dx[1];
-                    p.cn_alpha * ((1.0 - kf) * ae_dot - dkf * dx[9] * ae)
-                } else {
-                    0.0
-                };
-                dx[11] = cv_dot - w * x[11] / mode.tv;
-            }
-            VortexLift::Lag => {
-                let cv = if mode.cv_active {
-                    p.cn_alpha * (1.0 - kf) * ae
-                } else {
-                    0.0
-                };
-                dx[11] = w * (cv - x[11]) / mode.tv;
-            }
-        }
+        let t = self.terms(x, input.alpha, input.q, mode, branch);
+        self.derivatives_from(x, input.alpha, input.q, mode, &t, dx);
+    }
+
+    #[inline]
+    fn evaluate<R: FnOnce(&AeroLoads) -> f64>(
+        &self,
+        x: &[f64],
+        alpha: f64,
+        q: f64,
+        mode: &BlMode,
+        branch: Branch,
+        alpha_rate: R,
+        dx: &mut [f64],
+    ) -> (AeroLoads, f64) {
+        let t = self.terms(x, alpha, q, mode, branch);
+        let alpha_dot = alpha_rate(&t.loads);
+        self.derivatives_from(x, alpha, q, mode, &t, dx);
+        (t.loads, alpha_dot)
     }
 
     fn stiff_diagonal(&self, mode: &BlMode, l: &mut [f64]) {
         l[..8].copy_from_slice(&self.a);
         if self.full() {
             let w = self.w;
-            l[8] = -w / self.p.tp;
-            l[9] = -w / mode.tf;
-            l[10] = -2.0 * w / self.p.tf0;
-            l[11] = -w / mode.tv;
+            l[X_CN_PRIME] = -w / self.p.tp;
+            l[X_FA] = -w / mode.tf;
+            l[X_FB] = -2.0 * w / self.p.tf0;
+            l[X_CNV] = -w / mode.tv;
         }
+    }
+
+    fn guards(&self, x: &[f64], input: &AeroInput, mode: &BlMode, g: &mut [f64]) -> usize {
+        if !self.full() {
+            return 0;
+        }
+        let p = &self.p;
+        let mut n = 0;
+        let mut push = |v: f64| {
+            g[n] = v;
+            n += 1;
+        };
+        // Kinks of the equations: Kirchhoff's law at |alpha| = alpha_1 (in x10' and x11'),
+        // f_hat = max(f_a, f_b).
+        let a1 = self.alpha1_deg(mode, x[X_FA]);
+        push((x[X_CN_PRIME] / p.cn_alpha).to_degrees().abs() - a1);
+        push(input.alpha.to_degrees().abs() - a1);
+        push(x[X_FA] - x[X_FB]);
+        // Switches of the flow logic (Eq. 25–28), see `update_mode`.
+        let cn = x[X_CN_PRIME].abs() - p.cn1;
+        match mode.phase {
+            FlowPhase::Attached => push(cn),
+            FlowPhase::Reattachment => {
+                push(cn);
+                push(x[X_FA] - F_REATTACHED);
+            }
+            FlowPhase::VortexShedding => {
+                if self.opt.alpha_rate == AlphaRate::StateDerivative {
+                    push(input.alpha * input.alpha_dot);
+                }
+                if !mode.increasing {
+                    push(cn);
+                }
+            }
+        }
+        if mode.tau_running {
+            push(mode.tau_v - p.tvl);
+            push(mode.tau_v - 2.0 * p.tvl);
+        }
+        debug_assert!(n <= MAX_GUARDS);
+        n
     }
 
     fn update_mode(&self, x: &[f64], input: &AeroInput, mode: &mut BlMode, dt: f64) -> bool {
@@ -654,13 +822,10 @@ impl AeroModel for BeddoesLeishman {
             AlphaRate::StateDerivative => alpha * input.alpha_dot >= 0.0,
             AlphaRate::BackwardDifference => alpha * (alpha - mode.prev_alpha) >= 0.0,
         };
-        let cnp_abs = x[8].abs();
-        let fa = x[9];
-        let mut tau = if mode.tau_running {
-            mode.tau_v + self.w * dt
-        } else {
-            mode.tau_v
-        };
+        let cnp_abs = x[X_CN_PRIME].abs();
+        let fa = x[X_FA];
+        let advanced = self.advance(mode, dt).tau_v;
+        let mut tau = advanced;
         let mut running = mode.tau_running;
         let phase = match mode.phase {
             FlowPhase::Attached | FlowPhase::Reattachment if cnp_abs >= p.cn1 => {
@@ -668,7 +833,7 @@ impl AeroModel for BeddoesLeishman {
                 running = true;
                 FlowPhase::VortexShedding
             }
-            FlowPhase::Reattachment if fa >= 0.7 => FlowPhase::Attached,
+            FlowPhase::Reattachment if fa >= F_REATTACHED => FlowPhase::Attached,
             FlowPhase::VortexShedding if cnp_abs < p.cn1 && !s => {
                 if self.opt.tau_v_reset == TauVReset::Reattachment {
                     tau = 0.0;
@@ -682,9 +847,10 @@ impl AeroModel for BeddoesLeishman {
         let changed = new.phase != mode.phase
             || new.tf != mode.tf
             || new.tv != mode.tv
-            || new.alpha1_deg != mode.alpha1_deg
+            || new.increasing != mode.increasing
             || new.cv_active != mode.cv_active
-            || (new.tau_v - self.advance(mode, dt).tau_v).abs() > 0.0;
+            || new.tau_running != mode.tau_running
+            || new.tau_v != advanced;
         *mode = new;
         changed
     }
@@ -703,9 +869,9 @@ impl AeroModel for BeddoesLeishman {
             };
         }
         AeroDiagnostics {
-            cn_prime: x[8],
-            f_a: x[9],
-            f_b: x[10],
+            cn_prime: x[X_CN_PRIME],
+            f_a: x[X_FA],
+            f_b: x[X_FB],
             tau_v: mode.tau_v,
             alpha_e: ae,
             phase: mode.phase,
@@ -718,22 +884,22 @@ impl AeroModel for BeddoesLeishman {
             return out;
         }
         let p = &self.p;
-        if mode.phase == FlowPhase::VortexShedding || x[8].abs() >= p.cn1 {
+        if mode.phase == FlowPhase::VortexShedding || x[X_CN_PRIME].abs() >= p.cn1 {
             out.push(format!(
                 "|Cn'| = {:.4} >= Cn1 = {}: the equilibrium is in the vortex-shedding phase, where \
                  alpha_1 switches with the sign of alpha*alpha'",
-                x[8].abs(),
+                x[X_CN_PRIME].abs(),
                 p.cn1
             ));
         }
         let a_deg = alpha.to_degrees().abs();
-        if (a_deg - mode.alpha1_deg).abs() < 1e-6 {
+        let a1 = self.alpha1_deg(mode, x[X_FA]);
+        if (a_deg - a1).abs() < 1e-6 {
             out.push(format!(
-                "|alpha| = alpha_1 = {:.4} deg: kink of the Kirchhoff law",
-                mode.alpha1_deg
+                "|alpha| = alpha_1 = {a1:.4} deg: kink of the Kirchhoff law"
             ));
         }
-        if self.alpha_e(x).abs() > 1e-12 && (x[9] - x[10]).abs() < 1e-9 {
+        if self.alpha_e(x).abs() > 1e-12 && (x[X_FA] - x[X_FB]).abs() < 1e-9 {
             out.push("f_a = f_b: f_hat = max(f_a, f_b) is at its kink".to_string());
         }
         out
@@ -741,6 +907,37 @@ impl AeroModel for BeddoesLeishman {
 
     fn input_point(&self) -> Option<f64> {
         Some(0.25)
+    }
+
+    fn slaved_states(&self, out: &mut [Slaved]) -> usize {
+        // The non-circulatory lags x3..x6 and x8 (Eq. 6-7): inputs alpha, q, alpha, alpha, q.
+        let list = [
+            (2, SlavedInput::Alpha),
+            (3, SlavedInput::PitchRate),
+            (4, SlavedInput::Alpha),
+            (5, SlavedInput::Alpha),
+            (7, SlavedInput::PitchRate),
+        ];
+        for (k, &(index, input)) in list.iter().enumerate() {
+            out[k] = Slaved {
+                index,
+                input,
+                rate: self.a[index],
+            };
+        }
+        list.len()
+    }
+
+    fn resolved_time_scale(&self) -> Option<f64> {
+        // The circulatory pitch-rate lag x7 and, with stall, the scheduled T_p, T_f, T_v
+        // (shortest: T_f0/3 and T_v0/4 in the vortex phase), in semichords; x3..x6, x8 are
+        // stiff and exact.
+        let p = &self.p;
+        let mut s = 1.0 / (p.b[4] * self.beta2);
+        if self.full() {
+            s = s.min(p.tp).min(p.tf0 / 3.0).min(0.25 * p.tv0);
+        }
+        Some(s / self.w)
     }
 
     fn state_scale(&self, i: usize) -> f64 {
@@ -751,7 +948,6 @@ impl AeroModel for BeddoesLeishman {
         }
     }
 }
-
 #[cfg(test)]
 mod tests {
     use super::*;

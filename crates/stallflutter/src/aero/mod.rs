@@ -2,7 +2,9 @@
 //!
 //! A model is a set of first-order states `x` driven by the motion (angle of attack `alpha`,
 //! dimensionless pitch rate `q = theta' c / U` and their rates) plus a discrete *mode* (the flow
-//! phase of a dynamic-stall model) that changes only at step boundaries. Models are prepared
+//! phase of a dynamic-stall model). The mode changes only where one of the model's guard
+//! functions ([`AeroModel::guards`]) changes sign; the integrators locate those instants inside
+//! the step and restart there, so the smooth pieces are integrated at the scheme's full order. Models are prepared
 //! for one airspeed ([`AeroModel`] is the prepared form), so every constant that depends on the
 //! airspeed is computed once.
 //!
@@ -19,6 +21,9 @@ use serde::{Deserialize, Serialize};
 /// Largest number of aerodynamic states any model here uses.
 pub const MAX_AERO_STATES: usize = 12;
 
+/// Largest number of guard functions ([`AeroModel::guards`]) a model may return.
+pub const MAX_GUARDS: usize = 12;
+
 /// Motion seen by the aerodynamic model at one instant.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct AeroInput {
@@ -28,6 +33,27 @@ pub struct AeroInput {
     pub q: f64,
     /// Rate of the angle of attack `alpha'` (rad/s), from the state derivative.
     pub alpha_dot: f64,
+}
+
+/// The input a slaved stiff state follows: `x_i' = a_i x_i + u` with `u` the angle of attack
+/// or the dimensionless pitch rate (see [`AeroModel::slaved_states`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SlavedInput {
+    /// `u = alpha` (rad).
+    Alpha,
+    /// `u = q = theta' c / U`.
+    PitchRate,
+}
+
+/// A stiff state slaved to the motion (see [`AeroModel::slaved_states`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Slaved {
+    /// Index of the state in the model's state vector.
+    pub index: usize,
+    /// The input it follows.
+    pub input: SlavedInput,
+    /// Its decay rate `a_i` (1/s, < 0).
+    pub rate: f64,
 }
 
 /// Aerodynamic coefficients at one instant.
@@ -153,11 +179,53 @@ pub trait AeroModel {
         dx: &mut [f64],
     );
 
+    /// Loads and state derivatives at one instant in one pass (what the integrators call;
+    /// models override it to share the terms the two have in common). `alpha_rate` turns the
+    /// loads into `alpha'` (rad/s; the system solves the structural accelerations for it); it
+    /// is called once, before the derivatives, which see it in [`AeroInput::alpha_dot`].
+    /// Returns the loads and `alpha'`. The result must equal [`AeroModel::loads`] followed by
+    /// [`AeroModel::derivatives`].
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    fn evaluate<R: FnOnce(&AeroLoads) -> f64>(
+        &self,
+        x: &[f64],
+        alpha: f64,
+        q: f64,
+        mode: &Self::Mode,
+        branch: Branch,
+        alpha_rate: R,
+        dx: &mut [f64],
+    ) -> (AeroLoads, f64) {
+        let loads = self.loads(x, alpha, q, mode, branch);
+        let alpha_dot = alpha_rate(&loads);
+        let input = AeroInput {
+            alpha,
+            q,
+            alpha_dot,
+        };
+        self.derivatives(x, &input, mode, branch, dx);
+        (loads, alpha_dot)
+    }
+
+    /// Guard functions of the discrete logic in `mode` (at most [`MAX_GUARDS`], written to `g`;
+    /// returns how many): continuous functions of the state and motion whose sign change marks
+    /// an instant where [`AeroModel::update_mode`] switches the mode, or where the equations
+    /// have a kink. The set (and its order) may depend on the mode's discrete parts only, not
+    /// on its continuous counters. The integrators locate sign changes inside a step and
+    /// restart there. None by default (a smooth model without discrete state).
+    fn guards(&self, x: &[f64], input: &AeroInput, mode: &Self::Mode, g: &mut [f64]) -> usize {
+        let _ = (x, input, mode, g);
+        0
+    }
+
     /// Diagonal `L` (1/s) of the linear decay part of the state equations in this mode.
     fn stiff_diagonal(&self, mode: &Self::Mode, l: &mut [f64]);
 
-    /// Update the discrete state at a step boundary from the states and motion there.
-    /// `dt` is the step just taken (s). Returns true if the frozen quantities changed.
+    /// Update the discrete state from the states and motion at the end of an interval of `dt`
+    /// seconds over which it was constant (a step, or the part of a step up to a located guard
+    /// crossing); continuous counters advance by `dt`. Returns true if anything but the
+    /// counters' advance changed.
     fn update_mode(&self, x: &[f64], input: &AeroInput, mode: &mut Self::Mode, dt: f64) -> bool;
 
     /// Diagnostics at one instant.
@@ -170,6 +238,28 @@ pub trait AeroModel {
     /// Typical magnitude of each state for a unit angle of attack (used to scale
     /// finite-difference steps).
     fn state_scale(&self, i: usize) -> f64;
+
+    /// Stiff states whose equation is exactly `x_i' = a_i x_i + u` with `u` the angle of attack
+    /// or the pitch rate (written to `out`, at most [`MAX_AERO_STATES`]; returns how many).
+    /// Such a state follows its quasi-steady value `-u / a_i` within a fraction of a
+    /// millisecond, and the loads contain it multiplied by `a_i` (the non-circulatory terms of
+    /// Beddoes–Leishman cancel against the `u` terms to leave a small remainder). The
+    /// integrators therefore integrate the deviation `x_i + u / a_i`, whose equation
+    /// `(x_i + u/a_i)' = a_i (x_i + u/a_i) + u'/a_i` has a small, smooth input: without it the
+    /// step's predictor error of `u` would enter the loads amplified by `a_i` (order reduction
+    /// of the exponential scheme). None by default.
+    fn slaved_states(&self, out: &mut [Slaved]) -> usize {
+        let _ = out;
+        0
+    }
+
+    /// Shortest time constant (s) a time step must resolve: that of the fastest lag that is
+    /// not integrated exactly by the exponential stepper (the stiff diagonal is), over every
+    /// mode. `None` if the model has no such lag. Used by step policies
+    /// ([`crate::driver::DriverOptions::steps_for`]).
+    fn resolved_time_scale(&self) -> Option<f64> {
+        None
+    }
 
     /// Apparent-mass (non-circulatory acceleration) matrix `A` (s²) in the section's
     /// generalised coordinates: the aerodynamic right-hand side `[-Cl; 2 Cm_ea]` of Eq. 1
@@ -318,6 +408,36 @@ impl AeroModel for AnyAero {
         )
     }
 
+    #[inline]
+    fn evaluate<R: FnOnce(&AeroLoads) -> f64>(
+        &self,
+        x: &[f64],
+        alpha: f64,
+        q: f64,
+        mode: &AnyMode,
+        branch: Branch,
+        alpha_rate: R,
+        dx: &mut [f64],
+    ) -> (AeroLoads, f64) {
+        dispatch!(
+            self,
+            mode,
+            |m, md| m.evaluate(x, alpha, q, md, branch, alpha_rate, dx),
+            |s| s.evaluate(x, alpha, q, &(), branch, alpha_rate, dx),
+            (AeroLoads::default(), 0.0)
+        )
+    }
+
+    fn guards(&self, x: &[f64], input: &AeroInput, mode: &AnyMode, g: &mut [f64]) -> usize {
+        dispatch!(
+            self,
+            mode,
+            |m, md| m.guards(x, input, md, g),
+            |s| s.guards(x, input, &(), g),
+            0
+        )
+    }
+
     fn stiff_diagonal(&self, mode: &AnyMode, l: &mut [f64]) {
         dispatch!(
             self,
@@ -364,6 +484,14 @@ impl AeroModel for AnyAero {
 
     fn state_scale(&self, i: usize) -> f64 {
         each!(self, |m| m.state_scale(i))
+    }
+
+    fn resolved_time_scale(&self) -> Option<f64> {
+        each!(self, |m| m.resolved_time_scale())
+    }
+
+    fn slaved_states(&self, out: &mut [Slaved]) -> usize {
+        each!(self, |m| m.slaved_states(out))
     }
 
     fn added_mass(&self) -> [[f64; 2]; 2] {

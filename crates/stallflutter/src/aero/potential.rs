@@ -184,6 +184,10 @@ impl AeroModel for Wagner {
         1.0 / self.lam[i.min(1)]
     }
 
+    fn resolved_time_scale(&self) -> Option<f64> {
+        Some(1.0 / self.lam[1])
+    }
+
     fn added_mass(&self) -> [[f64; 2]; 2] {
         self.g.added_mass()
     }
