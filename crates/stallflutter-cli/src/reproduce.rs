@@ -625,7 +625,7 @@ pub fn reproduce(model: &Model, out: &Path, opt: &ReproduceOptions) -> Result<Va
             })
             .collect::<std::result::Result<Vec<_>, _>>()?
     };
-    let fs = 1.0 / sim.dt;
+    let fs = 1.0 / (sim.sample_dt * sim.output_every as f64);
     let nper = (8.0 * fs) as usize;
     let mut zp = Vec::new();
     let mut zh = Vec::new();

@@ -484,11 +484,11 @@ pub struct SimulationCase {
     /// Integration step (s).
     #[serde(default = "d_dt")]
     pub dt_s: f64,
-    /// Interval of the output samples (s): the time series and the summary (from the
-    /// integrator's dense output, independent of `dt_s`).
-    #[serde(default = "d_sample_dt")]
-    pub sample_dt_s: f64,
-    /// Store every n-th sample.
+    /// Interval of the output samples (s): the time series and the summary, from the
+    /// integrator's dense output (independent of `dt_s`); `dt_s` if not given.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sample_dt_s: Option<f64>,
+    /// Store every n-th sample in the time series.
     #[serde(default = "d_every")]
     pub output_every: usize,
     /// Fraction of the run, at its end, used for the summary.
@@ -505,9 +505,7 @@ fn d_dur() -> f64 {
 fn d_dt() -> f64 {
     crate::integrate::DEFAULT_DT
 }
-fn d_sample_dt() -> f64 {
-    1e-3
-}
+
 fn d_every() -> usize {
     1
 }
@@ -520,7 +518,7 @@ impl Default for SimulationCase {
         Self {
             duration_s: d_dur(),
             dt_s: d_dt(),
-            sample_dt_s: d_sample_dt(),
+            sample_dt_s: None,
             output_every: d_every(),
             settle_fraction: d_settle(),
             initial: InitialCase::default(),
@@ -663,8 +661,9 @@ impl Case {
                 "more than 1e8 steps requested; increase dt_s or reduce duration_s",
             ));
         }
-        check_positive("simulation.sample_dt_s", sim.sample_dt_s)?;
-        if sim.duration_s / sim.sample_dt_s > 1e8 {
+        let sample_dt = sim.sample_dt_s.unwrap_or(sim.dt_s);
+        check_positive("simulation.sample_dt_s", sample_dt)?;
+        if sim.duration_s / sample_dt > 1e8 {
             return Err(Error::invalid(
                 "simulation.sample_dt_s",
                 "more than 1e8 samples requested; increase sample_dt_s or reduce duration_s",

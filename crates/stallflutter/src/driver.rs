@@ -397,11 +397,7 @@ impl Kinematics {
         self.omega
     }
 
-    /// Rate of the dimensionless pitch rate, `q' = theta'' c / U` (1/s), at time `t` (s).
-    pub fn q_dot(&self, t: f64) -> f64 {
-        let s = self.phase(t).sin();
-        -self.theta1 * self.omega * self.omega * s * self.chord / self.speed
-    }
+
 
     /// Phase `phi = omega t - pi/2` (rad) at time `t` (s).
     pub fn phase(&self, t: f64) -> f64 {
@@ -411,6 +407,13 @@ impl Kinematics {
     /// Pitch angle `theta` (rad) and the model's inputs at time `t` (s): see the module
     /// documentation for the formulas.
     pub fn at(&self, t: f64) -> (f64, AeroInput) {
+        let (th, inp, _) = self.at_with_q_rate(t);
+        (th, inp)
+    }
+
+    /// [`Kinematics::at`] and the rate of the dimensionless pitch rate, `q' = theta'' c / U`
+    /// (1/s).
+    pub fn at_with_q_rate(&self, t: f64) -> (f64, AeroInput, f64) {
         let (s, c) = self.phase(t).sin_cos();
         let th = self.theta0 + self.theta1 * s;
         let thd = self.theta1 * self.omega * c;
@@ -425,6 +428,7 @@ impl Kinematics {
                 q: thd * self.chord / self.speed,
                 alpha_dot,
             },
+            thdd * self.chord / self.speed,
         )
     }
 }
@@ -478,6 +482,10 @@ impl<A: AeroModel> Hybrid<MAX_AERO_STATES> for Prescribed<'_, A> {
         self.aero.guards(x, inp, mode, g)
     }
 
+    fn guard_needs_eval(&self, mode: &A::Mode, i: usize) -> bool {
+        self.aero.guard_uses_motion(mode, i)
+    }
+
     fn update_mode(
         &self,
         _t: f64,
@@ -489,22 +497,31 @@ impl<A: AeroModel> Hybrid<MAX_AERO_STATES> for Prescribed<'_, A> {
         self.aero.update_mode(x, inp, mode, elapsed)
     }
 
-    #[inline]
-    fn offset(&self, t: f64, _x: &[f64; MAX_AERO_STATES], s: &mut [f64; MAX_AERO_STATES]) -> bool {
-        let (_, inp) = self.kin.at(t);
-        self.slaved.fill(inp.alpha, inp.q, s)
+    fn has_slaved(&self) -> bool {
+        self.slaved.any()
     }
 
     #[inline]
-    fn offset_rate(
+    fn evaluate(
         &self,
         t: f64,
-        _x: &[f64; MAX_AERO_STATES],
-        _dx: &[f64; MAX_AERO_STATES],
-        inp: &AeroInput,
+        x: &[f64; MAX_AERO_STATES],
+        from_z: bool,
+        mode: &A::Mode,
+        y: &mut [f64; MAX_AERO_STATES],
+        s: &mut [f64; MAX_AERO_STATES],
+        f: &mut [f64; MAX_AERO_STATES],
         sd: &mut [f64; MAX_AERO_STATES],
-    ) {
-        self.slaved.fill(inp.alpha_dot, self.kin.q_dot(t), sd);
+    ) -> AeroInput {
+        let (_, inp, q_dot) = self.kin.at_with_q_rate(t);
+        self.slaved.fill(inp.alpha, inp.q, s);
+        *y = *x;
+        if from_z {
+            self.slaved.add(s, y);
+        }
+        self.aero.derivatives(y, &inp, mode, Branch::AsWritten, f);
+        self.slaved.fill(inp.alpha_dot, q_dot, sd);
+        inp
     }
 }
 

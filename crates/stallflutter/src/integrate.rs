@@ -211,6 +211,39 @@ impl Coef {
     }
 }
 
+/// ETDRK4 coefficients of all diagonal entries, one array per coefficient (vectorises).
+#[derive(Debug, Clone, Copy)]
+struct Coefs<const M: usize> {
+    e: [f64; M],
+    e2: [f64; M],
+    p2: [f64; M],
+    f1: [f64; M],
+    f2: [f64; M],
+    f3: [f64; M],
+}
+
+impl<const M: usize> Coefs<M> {
+    fn zero() -> Self {
+        Self {
+            e: [0.0; M],
+            e2: [0.0; M],
+            p2: [0.0; M],
+            f1: [0.0; M],
+            f2: [0.0; M],
+            f3: [0.0; M],
+        }
+    }
+
+    fn set(&mut self, i: usize, c: &Coef) {
+        self.e[i] = c.e;
+        self.e2[i] = c.e2;
+        self.p2[i] = c.p2;
+        self.f1[i] = c.f1;
+        self.f2[i] = 2.0 * c.f2;
+        self.f3[i] = c.f3;
+    }
+}
+
 /// Where an ETDRK4 stage evaluates the nonlinear part: at the middle or the end of the step.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Stage {
@@ -221,12 +254,13 @@ enum Stage {
 }
 
 /// One ETDRK4 step (Cox & Matthews 2002) of `y' = L y + N(t, y)` with diagonal `L` (the
-/// coefficients `c`, first `n` entries used), from `y` with `n1 = N(t, y)` known. `nonlinear`
+/// coefficients `c`; entries past the system's dimension are zero, and so are their
+/// coefficients, so the loops run over all `M` entries, which vectorises), from `y` with
+/// `n1 = N(t, y)` known. `nonlinear`
 /// evaluates `N` at a stage's time and state into its last argument.
 #[inline]
 fn etdrk4_step<const M: usize>(
-    c: &[Coef; M],
-    n: usize,
+    c: &Coefs<M>,
     y: &[f64; M],
     n1: &[f64; M],
     mut nonlinear: impl FnMut(Stage, &[f64; M], &mut [f64; M]),
@@ -237,22 +271,22 @@ fn etdrk4_step<const M: usize>(
     let mut na = [0.0; M];
     let mut nb = [0.0; M];
     let mut nc = [0.0; M];
-    for i in 0..n {
-        a[i] = c[i].e2 * y[i] + c[i].p2 * n1[i];
+    for i in 0..M {
+        a[i] = c.e2[i] * y[i] + c.p2[i] * n1[i];
     }
     nonlinear(Stage::Half, &a, &mut na);
-    for i in 0..n {
-        b[i] = c[i].e2 * y[i] + c[i].p2 * na[i];
+    for i in 0..M {
+        b[i] = c.e2[i] * y[i] + c.p2[i] * na[i];
     }
     nonlinear(Stage::Half, &b, &mut nb);
-    for i in 0..n {
-        cc[i] = c[i].e2 * a[i] + c[i].p2 * (2.0 * nb[i] - n1[i]);
+    for i in 0..M {
+        cc[i] = c.e2[i] * a[i] + c.p2[i] * (2.0 * nb[i] - n1[i]);
     }
     nonlinear(Stage::Full, &cc, &mut nc);
     let mut out = [0.0; M];
-    for i in 0..n {
-        out[i] =
-            c[i].e * y[i] + c[i].f1 * n1[i] + 2.0 * c[i].f2 * (na[i] + nb[i]) + c[i].f3 * nc[i];
+    for i in 0..M {
+        // f2 is stored doubled.
+        out[i] = c.e[i] * y[i] + c.f1[i] * n1[i] + c.f2[i] * (na[i] + nb[i]) + c.f3[i] * nc[i];
     }
     out
 }
@@ -266,9 +300,11 @@ pub const MAX_ROOT_ITERATIONS: usize = 60;
 /// Relative tolerance (fraction of the step) to which a guard crossing is located.
 const ROOT_TOLERANCE: f64 = 1e-10;
 
-/// Consecutive events closer than `1e-9` of a step to the previous one after which a step is
-/// taken without locating (protection against chattering at a degenerate switch).
-const MAX_TINY_EVENTS: u32 = 16;
+/// Consecutive events less than an eighth of a step apart after which one step is taken
+/// without locating (its mode updated at its end): protection against chattering, e.g. a
+/// sliding motion along `|Cn'| = Cn1` where the vortex and reattachment phases push the state
+/// back across the switch. It bounds the work to five intervals per step.
+const MAX_SHORT_EVENTS: u32 = 4;
 
 /// A hybrid (piecewise-smooth) system `y' = L(mode) y + N(t, y, mode)`, `L` diagonal, with
 /// guard functions that mark mode switches and kinks. Implemented by the aeroelastic section
@@ -295,6 +331,12 @@ pub trait Hybrid<const N: usize> {
         mode: &Self::Mode,
         g: &mut [f64; MAX_SYSTEM_GUARDS],
     ) -> usize;
+    /// Whether guard `i` in `mode` needs the evaluation (`ev`) of [`Hybrid::guards`]; if not,
+    /// it is evaluated on the dense output with a stale `ev`, without a right-hand side.
+    fn guard_needs_eval(&self, mode: &Self::Mode, i: usize) -> bool {
+        let _ = (mode, i);
+        true
+    }
     /// Update `mode` (set `elapsed` seconds ago) from the state at time `t`; true if it
     /// changed beyond the advance of its counters.
     fn update_mode(
@@ -305,27 +347,35 @@ pub trait Hybrid<const N: usize> {
         mode: &mut Self::Mode,
         elapsed: f64,
     ) -> bool;
-    /// Quasi-steady values `s` of the slaved stiff states at `(t, y)` (see
-    /// [`AeroModel::slaved_states`]; zero for the other states): the stepper integrates
-    /// `z = y - s`. Reads only the states that are not slaved. Returns false, leaving `s`
-    /// untouched, if the system has no slaved states (the default).
-    fn offset(&self, t: f64, y: &[f64; N], s: &mut [f64; N]) -> bool {
-        let _ = (t, y, s);
+    /// Whether the system has slaved stiff states (see [`Hybrid::evaluate`]). None by default.
+    fn has_slaved(&self) -> bool {
         false
     }
-    /// Rate `ds/dt` (into `sd`) at `(t, y)` from the right-hand side `dy` and evaluation
-    /// there; called only if [`Hybrid::offset`] returned true.
-    fn offset_rate(
+    /// Evaluate at time `t` from `x`, which holds the integration variables `z = y - s` if
+    /// `from_z`, else the state `y`. `s` are the quasi-steady values of the slaved stiff states
+    /// (see [`AeroModel::slaved_states`]; zero for the other states; they depend only on the
+    /// states that are not slaved, so `x` and `y` agree there): the stepper integrates `z`.
+    /// Writes `y`, `s`, the derivative `f = dy/dt` and `sd = ds/dt`. The default, for systems
+    /// without slaved states, copies `x` to `y` and calls [`Hybrid::rhs`].
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    fn evaluate(
         &self,
         t: f64,
-        y: &[f64; N],
-        dy: &[f64; N],
-        ev: &Self::Eval,
+        x: &[f64; N],
+        from_z: bool,
+        mode: &Self::Mode,
+        y: &mut [f64; N],
+        s: &mut [f64; N],
+        f: &mut [f64; N],
         sd: &mut [f64; N],
-    ) {
-        let _ = (t, y, dy, ev, sd);
+    ) -> Self::Eval {
+        let _ = (from_z, s, sd);
+        *y = *x;
+        self.rhs(t, x, mode, f)
     }
 }
+
 /// The step was stopped: the state it produced was not admissible (non-finite or beyond a
 /// limit). The stepper stays at the start of that step, time `t` (s).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -354,7 +404,6 @@ pub struct Segment<M, E, const N: usize> {
     /// Whether `t1` is a located guard crossing.
     pub event: bool,
     len: f64,
-    n: usize,
     y0: [f64; N],
     f0: [f64; N],
     y1: [f64; N],
@@ -381,7 +430,7 @@ impl<M, E, const N: usize> Segment<M, E, N> {
     pub fn state_at(&self, t: f64) -> [f64; N] {
         let [a, b, c, d] = self.basis(t);
         let mut y = [0.0; N];
-        for i in 0..self.n {
+        for i in 0..N {
             y[i] = a * self.y0[i] + b * self.f0[i] + c * self.y1[i] + d * self.f1[i];
         }
         y
@@ -410,14 +459,14 @@ pub struct ExpStepper<S: Hybrid<N>, const N: usize> {
     scheme: Scheme,
     slaved: bool,
     l: [f64; N],
-    coef: [Coef; N],
+    coef: Coefs<N>,
     cache: Vec<[(f64, Coef); COEF_CACHE]>,
     cache_len: [u8; N],
     t: f64,
     cur: Point<S::Eval, N>,
     mode: S::Mode,
     ng: usize,
-    tiny: u32,
+    short: u32,
     locate: bool,
     /// Work counters.
     pub stats: StepStats,
@@ -445,8 +494,7 @@ impl<S: Hybrid<N>, const N: usize> ExpStepper<S, N> {
     /// is settled first ([`Hybrid::update_mode`] with zero elapsed time).
     pub fn new(sys: S, h: f64, scheme: Scheme, t0: f64, y0: [f64; N], mode0: S::Mode) -> Self {
         let n = sys.dim();
-        let mut s0 = [0.0; N];
-        let slaved = sys.offset(t0, &y0, &mut s0);
+        let slaved = sys.has_slaved();
         let mut d = [0.0; N];
         let ev = sys.rhs(t0, &y0, &mode0, &mut d);
         let mut s = Self {
@@ -455,13 +503,13 @@ impl<S: Hybrid<N>, const N: usize> ExpStepper<S, N> {
             scheme,
             slaved,
             l: [f64::NAN; N],
-            coef: [Coef::default(); N],
+            coef: Coefs::zero(),
             cache: vec![[(f64::NAN, Coef::default()); COEF_CACHE]; N],
             cache_len: [0; N],
             t: t0,
             cur: Point {
                 y: y0,
-                s: s0,
+                s: [0.0; N],
                 f: d,
                 n: [0.0; N],
                 ev,
@@ -469,7 +517,7 @@ impl<S: Hybrid<N>, const N: usize> ExpStepper<S, N> {
             },
             mode: mode0,
             ng: 0,
-            tiny: 0,
+            short: 0,
             locate: true,
             stats: StepStats::default(),
             sys,
@@ -536,7 +584,7 @@ impl<S: Hybrid<N>, const N: usize> ExpStepper<S, N> {
             let hit = self.cache[i][..len]
                 .iter()
                 .find(|(li, _)| li.to_bits() == l[i].to_bits());
-            self.coef[i] = match hit {
+            let c = match hit {
                 Some((_, c)) => *c,
                 None => {
                     let c = Coef::new(l[i], self.h);
@@ -547,6 +595,7 @@ impl<S: Hybrid<N>, const N: usize> ExpStepper<S, N> {
                     c
                 }
             };
+            self.coef.set(i, &c);
         }
         self.l = l;
     }
@@ -564,32 +613,24 @@ impl<S: Hybrid<N>, const N: usize> ExpStepper<S, N> {
     /// Everything but the guards at the state `y` (time `t`, `mode`), with the current `L`.
     #[inline]
     fn eval_y(&self, t: f64, y: &[f64; N], mode: &S::Mode) -> Point<S::Eval, N> {
-        let mut s = [0.0; N];
-        if self.slaved {
-            self.sys.offset(t, y, &mut s);
-        }
-        self.eval_ys(t, y, s, mode)
+        self.eval_at(t, y, false, mode)
     }
 
-    /// As [`ExpStepper::eval_y`] with the offset `s` known.
+    /// Everything but the guards from the integration variables `z` (time `t`, `mode`).
     #[inline]
-    fn eval_ys(&self, t: f64, y: &[f64; N], s: [f64; N], mode: &S::Mode) -> Point<S::Eval, N> {
+    fn eval_z(&self, t: f64, z: &[f64; N], mode: &S::Mode) -> Point<S::Eval, N> {
+        self.eval_at(t, z, true, mode)
+    }
+
+    #[inline]
+    fn eval_at(&self, t: f64, x: &[f64; N], from_z: bool, mode: &S::Mode) -> Point<S::Eval, N> {
+        let mut y = [0.0; N];
+        let mut s = [0.0; N];
         let mut f = [0.0; N];
-        let ev = self.sys.rhs(t, y, mode, &mut f);
         let mut n = [0.0; N];
-        if self.slaved {
-            let mut sd = [0.0; N];
-            self.sys.offset_rate(t, y, &f, &ev, &mut sd);
-            for i in 0..self.n {
-                n[i] = f[i] - sd[i] - self.l[i] * (y[i] - s[i]);
-            }
-        } else {
-            for i in 0..self.n {
-                n[i] = f[i] - self.l[i] * y[i];
-            }
-        }
+        let ev = self.nonlinear_into(t, x, from_z, mode, &mut y, &mut s, &mut f, &mut n);
         Point {
-            y: *y,
+            y,
             s,
             f,
             n,
@@ -598,19 +639,35 @@ impl<S: Hybrid<N>, const N: usize> ExpStepper<S, N> {
         }
     }
 
-    /// Everything but the guards from the integration variables `z` (time `t`, `mode`).
+    /// `N` of the integration variables (into `n`), with `y`, `s`, `f` and the evaluation.
+    #[allow(clippy::too_many_arguments)]
     #[inline]
-    fn eval_z(&self, t: f64, z: &[f64; N], mode: &S::Mode) -> Point<S::Eval, N> {
-        if !self.slaved {
-            return self.eval_ys(t, z, [0.0; N], mode);
+    fn nonlinear_into(
+        &self,
+        t: f64,
+        x: &[f64; N],
+        from_z: bool,
+        mode: &S::Mode,
+        y: &mut [f64; N],
+        s: &mut [f64; N],
+        f: &mut [f64; N],
+        n: &mut [f64; N],
+    ) -> S::Eval {
+        if self.slaved {
+            let mut sd = [0.0; N];
+            let ev = self.sys.evaluate(t, x, from_z, mode, y, s, f, &mut sd);
+            for i in 0..N {
+                n[i] = f[i] - sd[i] - self.l[i] * (y[i] - s[i]);
+            }
+            ev
+        } else {
+            *y = *x;
+            let ev = self.sys.rhs(t, x, mode, f);
+            for i in 0..N {
+                n[i] = f[i] - self.l[i] * y[i];
+            }
+            ev
         }
-        let mut s = [0.0; N];
-        self.sys.offset(t, z, &mut s);
-        let mut y = *z;
-        for i in 0..self.n {
-            y[i] += s[i];
-        }
-        self.eval_ys(t, &y, s, mode)
     }
 
     /// Advance to `t_end` (s). After every accepted interval `on_segment` is called with it.
@@ -625,9 +682,9 @@ impl<S: Hybrid<N>, const N: usize> ExpStepper<S, N> {
         while t_end - self.t > 1e-9 * self.h {
             let remaining = t_end - self.t;
             let (len, fresh) = if remaining < self.h * (1.0 - 1e-9) {
-                let mut c = [Coef::default(); N];
+                let mut c = Coefs::zero();
                 for i in 0..n {
-                    c[i] = Coef::new(self.l[i], remaining);
+                    c.set(i, &Coef::new(self.l[i], remaining));
                 }
                 (remaining, Some(c))
             } else {
@@ -638,15 +695,16 @@ impl<S: Hybrid<N>, const N: usize> ExpStepper<S, N> {
             let half = self.sys.advance_mode(&mode, 0.5 * len);
             let full = self.sys.advance_mode(&mode, len);
             let mut z0 = self.cur.y;
-            for i in 0..n {
+            for i in 0..N {
                 z0[i] -= self.cur.s[i];
             }
-            let mut z1 = etdrk4_step(coef, n, &z0, &self.cur.n, |stage, z, out| {
+            let (mut ys, mut ss, mut fs) = ([0.0; N], [0.0; N], [0.0; N]);
+            let mut z1 = etdrk4_step(coef, &z0, &self.cur.n, |stage, z, out| {
                 let (ts, m) = match stage {
                     Stage::Half => (t0 + 0.5 * len, &half),
                     Stage::Full => (t0 + len, &full),
                 };
-                *out = self.eval_z(ts, z, m).n;
+                self.nonlinear_into(ts, z, true, m, &mut ys, &mut ss, &mut fs, out);
             });
             self.stats.rhs_evaluations += 3;
             // Flush values below 1e-250 to zero: a long decay would otherwise reach subnormal
@@ -672,7 +730,6 @@ impl<S: Hybrid<N>, const N: usize> ExpStepper<S, N> {
                 mode_changed: false,
                 event: false,
                 len,
-                n,
                 y0: self.cur.y,
                 f0: self.cur.f,
                 y1: end.y,
@@ -681,16 +738,16 @@ impl<S: Hybrid<N>, const N: usize> ExpStepper<S, N> {
             let crossed = ng == self.ng
                 && (0..ng).any(|i| side(self.cur.g[i]) != side(end.g[i]))
                 && self.locate
-                && self.tiny < MAX_TINY_EVENTS;
+                && self.short < MAX_SHORT_EVENTS;
             let (elapsed, end) = if crossed {
                 let (theta, p) = self.locate_crossing(&seg, ng, end);
                 self.stats.events += 1;
-                self.tiny = if theta < 1e-9 { self.tiny + 1 } else { 0 };
+                self.short = if theta < 0.125 { self.short + 1 } else { 0 };
                 seg.t1 = t0 + theta * len;
                 seg.event = true;
                 (theta * len, p)
             } else {
-                self.tiny = 0;
+                self.short = 0;
                 (len, end)
             };
             let mut new_mode = mode;
@@ -727,6 +784,17 @@ impl<S: Hybrid<N>, const N: usize> ExpStepper<S, N> {
         p
     }
 
+    /// Guard `i` on the dense output of `seg` at fraction `theta`, without a right-hand side
+    /// (for guards that do not need the evaluation: the current one is passed stale).
+    fn guard_on_dense(&self, seg: &Segment<S::Mode, S::Eval, N>, theta: f64, i: usize) -> f64 {
+        let t = seg.t0 + theta * seg.len;
+        let y = seg.state_at(t);
+        let m = self.sys.advance_mode(&seg.mode, theta * seg.len);
+        let mut g = [0.0; MAX_SYSTEM_GUARDS];
+        self.sys.guards(t, &y, &self.cur.ev, &m, &mut g);
+        g[i]
+    }
+
     /// Earliest guard crossing in the step of `seg` (whose end values are `end`): fraction of
     /// the step, on the new side of the crossing, and the values there.
     fn locate_crossing(
@@ -747,9 +815,11 @@ impl<S: Hybrid<N>, const N: usize> ExpStepper<S, N> {
                 break;
             };
             let new_side = side(p_hi.g[i]);
+            let cheap = !self.sys.guard_needs_eval(&seg.mode, i);
             let (mut a, mut fa) = (0.0, g0[i]);
             let (mut b, mut fb) = (hi, p_hi.g[i]);
             let mut p_b = p_hi;
+            let mut b_exact = true;
             let mut last = 0i8;
             for _ in 0..MAX_ROOT_ITERATIONS {
                 if b - a <= ROOT_TOLERANCE {
@@ -759,12 +829,20 @@ impl<S: Hybrid<N>, const N: usize> ExpStepper<S, N> {
                 if !(c > a && c < b) {
                     c = 0.5 * (a + b);
                 }
-                let p = self.point(seg, c);
-                let fc = p.g[i];
+                let fc = if cheap {
+                    self.guard_on_dense(seg, c, i)
+                } else {
+                    let p = self.point(seg, c);
+                    let fc = p.g[i];
+                    if side(fc) == new_side {
+                        p_b = p;
+                    }
+                    fc
+                };
                 if side(fc) == new_side {
                     b = c;
                     fb = fc;
-                    p_b = p;
+                    b_exact = !cheap;
                     if last == -1 {
                         fa *= 0.5;
                     }
@@ -776,6 +854,14 @@ impl<S: Hybrid<N>, const N: usize> ExpStepper<S, N> {
                         fb *= 0.5;
                     }
                     last = 1;
+                }
+            }
+            if !b_exact {
+                p_b = self.point(seg, b);
+                if side(p_b.g[i]) != new_side {
+                    // Rounding between the two evaluations: step past the root by the tolerance.
+                    b = (b + ROOT_TOLERANCE).min(hi);
+                    p_b = if b == hi { p_hi } else { self.point(seg, b) };
                 }
             }
             hi = b;
@@ -819,9 +905,15 @@ impl Slaving {
         Self { list, n }
     }
 
-    /// Offsets `-u / a_i` for inputs `alpha` and `q` (or their rates for the offset rate).
+    /// Whether there are slaved states.
+    pub(crate) fn any(&self) -> bool {
+        self.n > 0
+    }
+
+    /// Offsets `-u / a_i` for inputs `alpha` and `q` (or, given their rates, the rates of the
+    /// offsets).
     #[inline]
-    pub(crate) fn fill<const N: usize>(&self, alpha: f64, q: f64, s: &mut [f64; N]) -> bool {
+    pub(crate) fn fill<const N: usize>(&self, alpha: f64, q: f64, s: &mut [f64; N]) {
         for &(i, input, inv) in &self.list[..self.n] {
             let u = match input {
                 SlavedInput::Alpha => alpha,
@@ -829,7 +921,14 @@ impl Slaving {
             };
             s[i] = -u * inv;
         }
-        self.n > 0
+    }
+
+    /// `y = z + s` on the slaved states.
+    #[inline]
+    pub(crate) fn add<const N: usize>(&self, s: &[f64; N], y: &mut [f64; N]) {
+        for &(i, _, _) in &self.list[..self.n] {
+            y[i] += s[i];
+        }
     }
 }
 
@@ -891,11 +990,19 @@ impl<A: AeroModel> Hybrid<MAX_STATES> for Aeroelastic<'_, A> {
         mode: &A::Mode,
         g: &mut [f64; MAX_SYSTEM_GUARDS],
     ) -> usize {
-        let na = self.sys.aero.guards(&y[N_STRUCT..], &ev.input, mode, g);
         for (j, &(i, k)) in self.kinks[..self.nk].iter().enumerate() {
-            g[na + j] = y[i] - k;
+            g[j] = y[i] - k;
         }
-        na + self.nk
+        let na = self
+            .sys
+            .aero
+            .guards(&y[N_STRUCT..], &ev.input, mode, &mut g[self.nk..]);
+        self.nk + na
+    }
+
+    fn guard_needs_eval(&self, mode: &A::Mode, i: usize) -> bool {
+        // The spring kinks come first and depend on the state alone.
+        i >= self.nk && self.sys.aero.guard_uses_motion(mode, i - self.nk)
     }
 
     fn update_mode(
@@ -911,19 +1018,33 @@ impl<A: AeroModel> Hybrid<MAX_STATES> for Aeroelastic<'_, A> {
             .update_mode(&y[N_STRUCT..], &ev.input, mode, elapsed)
     }
 
-    #[inline]
-    fn offset(&self, _t: f64, y: &StateVec, s: &mut StateVec) -> bool {
-        if self.slaved.n == 0 {
-            return false;
-        }
-        let (alpha, q) = self.sys.kinematics(y);
-        self.slaved.fill(alpha, q, s)
+    fn has_slaved(&self) -> bool {
+        self.slaved.n > 0
     }
 
     #[inline]
-    fn offset_rate(&self, _t: f64, _y: &StateVec, dy: &StateVec, ev: &Eval, sd: &mut StateVec) {
-        let q_dot = dy[3] * self.sys.section.chord / self.sys.speed;
+    fn evaluate(
+        &self,
+        _t: f64,
+        x: &StateVec,
+        from_z: bool,
+        mode: &A::Mode,
+        y: &mut StateVec,
+        s: &mut StateVec,
+        f: &mut StateVec,
+        sd: &mut StateVec,
+    ) -> Eval {
+        let sys = self.sys;
+        let (alpha, q, r) = sys.kinematics_with_rate(x);
+        self.slaved.fill(alpha, q, s);
+        *y = *x;
+        if from_z {
+            self.slaved.add(s, y);
+        }
+        let ev = sys.rhs_with(y, alpha, q, r, mode, Branch::AsWritten, f);
+        let q_dot = f[3] * sys.section.chord / sys.speed;
         self.slaved.fill(ev.input.alpha_dot, q_dot, sd);
+        ev
     }
 }
 
@@ -1078,10 +1199,20 @@ impl<A: AeroModel> Recorder<'_, A> {
             }
             if (t - seg.t1).abs() <= eps {
                 self.sample(j, t, &seg.end_state, &seg.end_mode, Some(&seg.end_eval));
-            } else {
+            } else if self.series.is_some() {
                 let y = seg.state_at(t);
                 let m = self.sys.aero.advance(&seg.mode, t - seg.t0);
                 self.sample(j, t, &y, &m, None);
+            } else {
+                // Summary only: plunge and pitch.
+                let (hb, tb) = (seg.component_at(0, t), seg.component_at(1, t));
+                let sys = self.sys;
+                self.builder.push(
+                    t,
+                    tb.to_degrees(),
+                    hb * sys.plunge_length * 1e3,
+                    (tb + sys.preset).to_degrees(),
+                );
             }
             self.next += 1;
         }
@@ -1185,6 +1316,7 @@ mod tests {
 
     #[test]
     fn etd_coefficients_reduce_to_rk4_weights_when_l_is_zero() {
+        assert_eq!(Coef::new(0.0, 0.1).e, 1.0);
         for c in [Coef::new(0.0, 0.1), Coef::new(1e-300, 0.1)] {
             assert!((c.f1 - 0.1 / 6.0).abs() < 1e-15);
             assert!((c.f2 - 0.1 / 6.0).abs() < 1e-15);

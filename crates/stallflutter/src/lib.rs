@@ -424,7 +424,7 @@ impl Model {
         SimOptions {
             dt: s.dt_s,
             duration: s.duration_s,
-            sample_dt: s.sample_dt_s,
+            sample_dt: s.sample_dt_s.unwrap_or(s.dt_s),
             output_every: s.output_every,
             settle_fraction: s.settle_fraction,
             initial: Initial {

@@ -361,6 +361,34 @@ pub fn growth_rate(cyc: &[Cycle]) -> Option<f64> {
     (sxx > 0.0).then(|| sxy / sxx)
 }
 
+thread_local! {
+    /// FFT planner of this thread: plans (and their twiddle tables) are made once per length.
+    static PLANNER: std::cell::RefCell<RealFftPlanner<f64>> =
+        std::cell::RefCell::new(RealFftPlanner::new());
+}
+
+/// A forward real FFT of length `n` from this thread's planner.
+fn forward_fft(n: usize) -> std::sync::Arc<dyn realfft::RealToComplex<f64>> {
+    PLANNER.with(|p| p.borrow_mut().plan_fft_forward(n))
+}
+
+/// Hann window `0.5 - 0.5 cos(2 pi i / period)` for `i = 0..n`, by a rotation recurrence
+/// (re-anchored every 256 samples; within 1e-15 of the direct formula).
+fn hann(n: usize, period: f64) -> Vec<f64> {
+    let step = 2.0 * std::f64::consts::PI / period;
+    let (sd, cd) = step.sin_cos();
+    let mut out = Vec::with_capacity(n);
+    let (mut c, mut s) = (1.0, 0.0);
+    for i in 0..n {
+        if i % 256 == 0 {
+            (s, c) = (step * i as f64).sin_cos();
+        }
+        out.push(0.5 - 0.5 * c);
+        (c, s) = (c * cd - s * sd, s * cd + c * sd);
+    }
+    out
+}
+
 /// Dominant frequency (Hz) of a uniformly sampled signal at sample rate `fs` (Hz): peak of
 /// the Hann-windowed, 4x zero-padded periodogram with Gaussian (log-parabolic)
 /// interpolation. `None` for a constant signal.
@@ -374,12 +402,10 @@ pub fn dominant_frequency(x: &[f64], fs: f64) -> Option<f64> {
         return None;
     }
     let nfft = (4 * n).next_power_of_two();
-    let mut planner = RealFftPlanner::<f64>::new();
-    let fft = planner.plan_fft_forward(nfft);
+    let fft = forward_fft(nfft);
     let mut buf = fft.make_input_vec();
-    for (i, &v) in x.iter().enumerate() {
-        let w = 0.5 - 0.5 * (2.0 * std::f64::consts::PI * i as f64 / (n - 1) as f64).cos();
-        buf[i] = (v - mean) * w;
+    for ((b, &v), w) in buf.iter_mut().zip(x).zip(hann(n, (n - 1) as f64)) {
+        *b = (v - mean) * w;
     }
     let mut spec = fft.make_output_vec();
     fft.process(&mut buf, &mut spec).ok()?;
@@ -417,12 +443,9 @@ pub fn welch(x: &[f64], fs: f64, nperseg: usize) -> (Vec<f64>, Vec<f64>) {
     let n = x.len();
     let m = nperseg.min(n).max(2);
     let step = (m / 2).max(1);
-    let win: Vec<f64> = (0..m)
-        .map(|i| 0.5 - 0.5 * (2.0 * std::f64::consts::PI * i as f64 / m as f64).cos())
-        .collect();
+    let win = hann(m, m as f64);
     let wss: f64 = win.iter().map(|w| w * w).sum();
-    let mut planner = RealFftPlanner::<f64>::new();
-    let fft = planner.plan_fft_forward(m);
+    let fft = forward_fft(m);
     let mut acc = vec![0.0; m / 2 + 1];
     let mut segs = 0usize;
     let mut start = 0;

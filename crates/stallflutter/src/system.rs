@@ -66,15 +66,7 @@ impl<A: AeroModel> System<A> {
     /// Angle of attack (rad) and dimensionless pitch rate from the structural state, Eq. 2–3.
     #[inline]
     pub fn kinematics(&self, y: &[f64]) -> (f64, f64) {
-        let r = self.plunge_rate(y[2], y[3]) / self.speed;
-        let alpha = y[1]
-            + self.preset
-            + if self.aero.linear_kinematics() {
-                r
-            } else {
-                r.atan()
-            };
-        let q = y[3] * self.section.chord / self.speed;
+        let (alpha, q, _) = self.kinematics_with_rate(y);
         (alpha, q)
     }
 
@@ -98,10 +90,39 @@ impl<A: AeroModel> System<A> {
     /// `alpha'`).
     #[inline]
     pub fn rhs(&self, y: &StateVec, mode: &A::Mode, branch: Branch, dy: &mut StateVec) -> Eval {
-        let linear = self.aero.linear_kinematics();
+        let (alpha, q, r) = self.kinematics_with_rate(y);
+        self.rhs_with(y, alpha, q, r, mode, branch, dy)
+    }
+
+    /// Angle of attack (rad), dimensionless pitch rate and `r = h_p'/U` (the argument of the
+    /// `atan` of Eq. 2) at state `y`.
+    #[inline]
+    pub(crate) fn kinematics_with_rate(&self, y: &[f64]) -> (f64, f64, f64) {
         let r = self.plunge_rate(y[2], y[3]) / self.speed;
-        let alpha = y[1] + self.preset + if linear { r } else { r.atan() };
-        let q = y[3] * self.section.chord / self.speed;
+        let alpha = y[1]
+            + self.preset
+            + if self.aero.linear_kinematics() {
+                r
+            } else {
+                r.atan()
+            };
+        (alpha, y[3] * self.section.chord / self.speed, r)
+    }
+
+    /// [`System::rhs`] with the kinematics of [`System::kinematics_with_rate`] known.
+    #[inline]
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn rhs_with(
+        &self,
+        y: &StateVec,
+        alpha: f64,
+        q: f64,
+        r: f64,
+        mode: &A::Mode,
+        branch: Branch,
+        dy: &mut StateVec,
+    ) -> Eval {
+        let linear = self.aero.linear_kinematics();
         let am = self.aero.added_mass();
         let plain = am == [[0.0; 2]; 2];
         let mut acc = [0.0; 2];

@@ -1178,19 +1178,18 @@ fn a6_lift_tangential_sign_changes_cl_by_two_ct_sin_alpha_only() {
 // ---------------------------------------------------------------------------------------------
 
 /// The aero model alone advances `tau_v` correctly when driven per the `AeroModel` contract
-/// (checked in the ramp test above); this checks the coupled time integration does too.
-/// `integrate::simulate_from` passes the already-advanced mode (`advance(&mode, h)`) to
-/// `update_mode(.., h)`, which advances it again.
+/// (checked in the ramp test above); this checks the coupled time integration does too: the
+/// stepper passes the mode set at the start of an interval with the interval's length to
+/// `update_mode`, and the samples between step ends see the mode advanced to their time.
 #[test]
 fn vortex_counter_advances_at_two_u_over_c_in_a_simulation() {
     let model = Model::new(&Case::dos_santos_2017()).unwrap();
     let u = 15.5;
     let s = sim(&model, u, 11.5, 1.0, 5.0);
-    let dt = model.sim_options().dt;
-    let expect = 2.0 * u / CHORD * dt;
     let ts = &s.series;
     let mut n = 0;
     for k in 1..ts.len() {
+        let expect = 2.0 * u / CHORD * (ts.t[k] - ts.t[k - 1]);
         // Consecutive samples in the vortex phase with tau_v running (no reset in between).
         if ts.phase[k - 1] == 1
             && ts.phase[k] == 1
@@ -1198,7 +1197,7 @@ fn vortex_counter_advances_at_two_u_over_c_in_a_simulation() {
             && ts.tau_v[k - 1] > 0.0
         {
             let d = ts.tau_v[k] - ts.tau_v[k - 1];
-            // Per step: (2U/c) dt, relative 1e-9.
+            // Per sample interval: (2U/c) dt, relative 1e-9.
             assert!(
                 rel(d, expect) < 1e-9,
                 "t = {}: tau_v step {d}, expected {expect}",

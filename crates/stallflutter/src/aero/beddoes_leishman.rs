@@ -12,9 +12,7 @@
 //!   constants `T_f`, `T_v` and the break angle `alpha_1` (Eq. 25–28). The discrete state
 //!   ([`BlMode`]) changes only where one of the model's *guard functions*
 //!   ([`AeroModel::guards`]) changes sign: `|Cn'| = Cn1`, `alpha alpha' = 0`, `f_a = 0.7`,
-//!   `tau_v = T_vl, 2 T_vl`; the integrators locate those instants inside the step. The guards
-//!   also mark the kinks of the equations (`|Cn'|/Cn_alpha = alpha_1`, `|alpha| = alpha_1`,
-//!   `f_a = f_b`), so that no step straddles a point where the right-hand side is not smooth.
+//!   `tau_v = T_vl, 2 T_vl`; the integrators locate those instants inside the step.
 //!
 //! State indices of the separated-flow states: [`X_CN_PRIME`] (`x9 = Cn'`), [`X_FA`]
 //! (`x10 = f_a`), [`X_FB`] (`x11 = f_b`), [`X_CNV`] (`x12 = Cn_v`).
@@ -274,6 +272,9 @@ pub struct BlMode {
     /// Angle of attack where the mode was last updated (rad), for
     /// [`AlphaRate::BackwardDifference`].
     pub prev_alpha: f64,
+    /// `-(1 - cos(pi tau_v / T_vl)) / 4` with `tau_v` clamped to `[0, 2 T_vl]`: the vortex
+    /// centre-of-pressure factor of `Cm_v = factor * Cn_v` (Eq. 24), kept with `tau_v`.
+    pub cmv_factor: f64,
 }
 
 /// The BL model prepared for one airspeed, speed of sound and chord.
@@ -533,7 +534,17 @@ impl BeddoesLeishman {
             tv,
             cv_active: tau_v < 2.0 * self.p.tvl,
             prev_alpha: alpha,
+            cmv_factor: self.cmv_factor(tau_v),
         }
+    }
+
+    /// `-(1 - cos(pi tau / T_vl)) / 4` with `tau` clamped to `[0, 2 T_vl]` (Eq. 24): once the
+    /// vortex has passed the trailing edge its residual lift acts at the quarter chord.
+    #[inline]
+    fn cmv_factor(&self, tau_v: f64) -> f64 {
+        let tvl = self.p.tvl;
+        let tau = tau_v.clamp(0.0, 2.0 * tvl);
+        -0.25 * (1.0 - (PI * tau / tvl).cos())
     }
 
     fn full(&self) -> bool {
@@ -590,12 +601,7 @@ impl BeddoesLeishman {
         let cmf = (p.k0 + p.k1 * (1.0 - fh) + p.k2 * (PI * self.pow_m(fh)).sin()) * cn_c + p.cm0;
         let ctf = p.eta * p.cn_alpha * sqrt_fa * ae * ae;
         let cnv = x[X_CNV];
-        let cmv = if cnv == 0.0 {
-            0.0
-        } else {
-            let tau = mode.tau_v.clamp(0.0, 2.0 * p.tvl);
-            -0.25 * (1.0 - (PI * tau / p.tvl).cos()) * cnv
-        };
+        let cmv = mode.cmv_factor * cnv;
         let cn = cnp + cnf + cnv - cn_c;
         let cm = cmp + cmf + cmv;
         let ct = ctf;
@@ -721,6 +727,7 @@ impl AeroModel for BeddoesLeishman {
         let mut m = *mode;
         if m.tau_running {
             m.tau_v += self.w * elapsed;
+            m.cmv_factor = self.cmv_factor(m.tau_v);
         }
         m
     }
@@ -781,13 +788,10 @@ impl AeroModel for BeddoesLeishman {
             g[n] = v;
             n += 1;
         };
-        // Kinks of the equations: Kirchhoff's law at |alpha| = alpha_1 (in x10' and x11'),
-        // f_hat = max(f_a, f_b).
-        let a1 = self.alpha1_deg(mode, x[X_FA]);
-        push((x[X_CN_PRIME] / p.cn_alpha).to_degrees().abs() - a1);
-        push(input.alpha.to_degrees().abs() - a1);
-        push(x[X_FA] - x[X_FB]);
-        // Switches of the flow logic (Eq. 25–28), see `update_mode`.
+        // Switches of the flow logic (Eq. 25–28), see `update_mode`. The kinks of the
+        // equations (Kirchhoff's law at |alpha| = alpha_1, f_hat = max(f_a, f_b)) are not
+        // located: it was measured to change no result of the step-convergence study while
+        // more than doubling the number of events (docs/model.md §5).
         let cn = x[X_CN_PRIME].abs() - p.cn1;
         match mode.phase {
             FlowPhase::Attached => push(cn),
@@ -810,6 +814,13 @@ impl AeroModel for BeddoesLeishman {
         }
         debug_assert!(n <= MAX_GUARDS);
         n
+    }
+
+    fn guard_uses_motion(&self, mode: &BlMode, i: usize) -> bool {
+        // Only the sign test alpha alpha' (the first guard of the vortex phase) does.
+        i == 0
+            && mode.phase == FlowPhase::VortexShedding
+            && self.opt.alpha_rate == AlphaRate::StateDerivative
     }
 
     fn update_mode(&self, x: &[f64], input: &AeroInput, mode: &mut BlMode, dt: f64) -> bool {

@@ -219,6 +219,15 @@ pub trait AeroModel {
         0
     }
 
+    /// Whether guard `i` of [`AeroModel::guards`] in `mode` depends on the motion (`input`);
+    /// if not, it is a function of the states alone and the integrators locate its zero on
+    /// the dense output without evaluating the right-hand side (`input` may then be stale).
+    /// True by default.
+    fn guard_uses_motion(&self, mode: &Self::Mode, i: usize) -> bool {
+        let _ = (mode, i);
+        true
+    }
+
     /// Diagonal `L` (1/s) of the linear decay part of the state equations in this mode.
     fn stiff_diagonal(&self, mode: &Self::Mode, l: &mut [f64]);
 
@@ -435,6 +444,16 @@ impl AeroModel for AnyAero {
             |m, md| m.guards(x, input, md, g),
             |s| s.guards(x, input, &(), g),
             0
+        )
+    }
+
+    fn guard_uses_motion(&self, mode: &AnyMode, i: usize) -> bool {
+        dispatch!(
+            self,
+            mode,
+            |m, md| m.guard_uses_motion(md, i),
+            |s| s.guard_uses_motion(&(), i),
+            true
         )
     }
 
