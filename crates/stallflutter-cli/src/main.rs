@@ -394,6 +394,9 @@ fn simulate(a: SimulateArgs) -> Result<()> {
             opt.dt, opt.duration
         )));
     }
+    // Without --out no series is kept: the summary is computed on the fly, in memory that
+    // does not grow with the duration.
+    opt.store_series = a.out.is_some();
     let sim = model.simulate(speed, preset, &opt)?;
     let summary = serde_json::to_value(model.simulation_record(speed, preset, &opt, &sim))?;
     let s = &sim.summary;

@@ -19,20 +19,31 @@
 //! # Streaming
 //!
 //! [`SummaryBuilder`] computes the summary sample by sample, in memory that does not grow with
-//! the length of the run: the window statistics are running sums and extremes; the dominant
-//! frequency and the cycles come from a buffer of at most [`SUMMARY_BUFFER`] entries of the
-//! settled window — every `D`-th sample, `D = ceil(window samples / SUMMARY_BUFFER)`, with the
-//! exact maximum and minimum of each block of `D` samples, so cycle amplitudes stay exact; the
-//! stall events are counted as they happen. [`summarize`] feeds a stored [`TimeSeries`] to the
-//! same builder, so both paths give the same summary.
+//! the length of the run: the window statistics are running sums and extremes; the stall
+//! events are counted as they happen; the cycles come from a buffer of at most
+//! [`SUMMARY_BUFFER`] entries of the settled window — every `D`-th sample,
+//! `D = ceil(window samples / SUMMARY_BUFFER)` (1 for windows up to 65 536 samples, e.g. any
+//! run up to 131 s at the default 1 ms samples), with the exact maximum and minimum of each
+//! block of `D` samples, so cycle amplitudes stay exact. The dominant frequency is taken from
+//! the buffer's entries at about [`SPECTRUM_INTERVAL`] spacing (every `k`-th entry, so no
+//! aliasing below 100 Hz), at most the last [`SPECTRUM_POINTS`] of them (20 s and more of
+//! signal). [`summarize`] feeds a stored [`TimeSeries`] to the same builder, so both paths
+//! give the same summary.
 
 use crate::aero::FlowPhase;
 use realfft::RealFftPlanner;
 use serde::{Deserialize, Serialize};
 
-/// Largest number of entries of the settled-window buffer of [`SummaryBuilder`] (the spectrum
-/// and the cycles are computed from it).
-pub const SUMMARY_BUFFER: usize = 4096;
+/// Largest number of entries of the settled-window buffer of [`SummaryBuilder`] (the cycles
+/// and the spectrum are computed from it).
+pub const SUMMARY_BUFFER: usize = 65_536;
+
+/// Target spacing (s) of the samples the dominant frequency is computed from.
+pub const SPECTRUM_INTERVAL: f64 = 5e-3;
+
+/// Largest number of samples the dominant frequency is computed from (the last ones of the
+/// window).
+pub const SPECTRUM_POINTS: usize = 4096;
 
 /// Values at one instant of a simulation: one row of a [`TimeSeries`]. Angles in degrees.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -682,14 +693,19 @@ impl SummaryBuilder {
         let (hm, hh, hl) = (a.mean(1), a.hi[1], a.lo[1]);
         let (cyc, frequency) = if in_window {
             let nb = self.bt.len();
-            let fs = if nb > 1 {
-                (nb - 1) as f64 / (self.bt[nb - 1] - self.bt[0])
+            let spacing = if nb > 1 {
+                (self.bt[nb - 1] - self.bt[0]) / (nb - 1) as f64
             } else {
                 1.0
             };
+            // Every k-th entry (about SPECTRUM_INTERVAL apart), the last SPECTRUM_POINTS.
+            let k = ((SPECTRUM_INTERVAL / spacing).round() as usize).max(1);
+            let m = nb.div_ceil(k).min(SPECTRUM_POINTS);
+            let first = nb - 1 - (m - 1) * k;
+            let spec: Vec<f64> = self.bx[first..].iter().step_by(k).copied().collect();
             (
                 cycles_of(&self.bt, &self.bx, &self.bhi, &self.blo, pm, ph, pl),
-                dominant_frequency(&self.bx, fs),
+                dominant_frequency(&spec, 1.0 / (k as f64 * spacing)),
             )
         } else {
             (Vec::new(), None)
