@@ -7,7 +7,7 @@ use anyhow::{Context, Result};
 use clap::Args;
 use serde_json::{json, Value};
 use stallflutter::driver::{
-    compare, CycleSample, DriverOptions, MeasuredFrame, PitchingCycle, PitchingMotion,
+    compare, CycleSample, DriverOptions, MeasuredFrame, PitchingCycle, PitchingMotion, RunLength,
 };
 use stallflutter::{AeroKind, Case, Model};
 use std::path::{Path, PathBuf};
@@ -38,12 +38,20 @@ pub struct PitchingArgs {
     /// Pitch axis, fraction of chord from the leading edge.
     #[arg(long, default_value_t = 0.25, allow_negative_numbers = true)]
     axis: f64,
-    /// Steps per cycle; default: automatic (0.01 semichords per step, at least 1000).
+    /// Steps per cycle; default: automatic (half the model's shortest lag per step, at most
+    /// 0.5 deg of incidence per step, at least 360; docs/model.md §10).
     #[arg(long)]
     steps_per_cycle: Option<usize>,
     /// Largest number of cycles before giving up on convergence.
     #[arg(long, default_value_t = 60)]
     max_cycles: usize,
+    /// Run exactly this many cycles instead of until converged.
+    #[arg(long, conflicts_with = "duration")]
+    cycles: Option<usize>,
+    /// Run this much simulated time (s) instead of until converged; the last whole cycle is
+    /// reported.
+    #[arg(long)]
+    duration: Option<f64>,
     /// Measured frame (CSV: `# ...` header with the test conditions, then `series,x,y`).
     #[arg(long)]
     compare: Option<PathBuf>,
@@ -149,9 +157,15 @@ pub fn run(a: PitchingArgs) -> Result<()> {
         reduced_frequency: k,
         axis: a.axis,
     };
+    let run = match (a.cycles, a.duration) {
+        (Some(cycles), _) => RunLength::Cycles { cycles },
+        (None, Some(seconds)) => RunLength::Duration { seconds },
+        (None, None) => RunLength::Converged,
+    };
     let opt = DriverOptions {
         steps_per_cycle: a.steps_per_cycle,
         max_cycles: a.max_cycles,
+        run,
         ..DriverOptions::default()
     };
     let t0 = std::time::Instant::now();
@@ -174,6 +188,7 @@ pub fn run(a: PitchingArgs) -> Result<()> {
         "converged": cycle.converged,
         "cycle_difference": cycle.cycle_difference,
         "steps_per_cycle": cycle.steps_per_cycle,
+        "integration_steps_per_cycle": cycle.integration_steps_per_cycle,
         "aero": model.aero_kind().as_str(),
         "mach": mach,
         "reduced_frequency": k,
@@ -203,8 +218,9 @@ pub fn run(a: PitchingArgs) -> Result<()> {
         model.aero_kind().as_str()
     );
     println!(
-        "  {} steps per cycle, {} cycles, last two differ by {:.2e} ({}), {:.3} s",
+        "  {} samples ({} steps) per cycle, {} cycles, last two differ by {:.2e} ({}), {:.3} s",
         cycle.steps_per_cycle,
+        cycle.integration_steps_per_cycle,
         cycle.cycles,
         cycle.cycle_difference,
         if cycle.converged {

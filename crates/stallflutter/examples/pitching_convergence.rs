@@ -10,11 +10,9 @@ use stallflutter::driver::{DriverOptions, PitchingCycle, PitchingMotion};
 use stallflutter::{Case, Model};
 
 fn max_diff(c: &PitchingCycle, fine: &PitchingCycle) -> (f64, f64) {
-    let r = fine.steps_per_cycle / c.steps_per_cycle;
     let mut dl: f64 = 0.0;
     let mut dm: f64 = 0.0;
-    for (j, s) in c.samples.iter().enumerate() {
-        let f = &fine.samples[j * r];
+    for (s, f) in c.samples.iter().zip(&fine.samples) {
         dl = dl.max((s.cl - f.cl).abs());
         dm = dm.max((s.cm - f.cm).abs());
     }
@@ -41,14 +39,30 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         ("M0.1", 0.1, 0.1, 12.0, 10.0),
         ("a20", 0.3, 0.1, 15.0, 20.0),
     ];
-    let args: Vec<String> = std::env::args().collect();
-    let fractions: Vec<f64> = if args.len() > 1 {
-        args[1..].iter().map(|a| a.parse().unwrap_or(0.25)).collect()
+    // Arguments: `fraction:max_alpha_step:min_steps` triples (default: the library default and
+    // coarser policies).
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let d = DriverOptions::default();
+    let policies: Vec<(f64, f64, usize)> = if args.is_empty() {
+        vec![
+            (d.step_fraction, d.max_alpha_step_deg, d.min_steps_per_cycle),
+            (2.0 * d.step_fraction, 2.0 * d.max_alpha_step_deg, d.min_steps_per_cycle / 2),
+            (4.0 * d.step_fraction, 4.0 * d.max_alpha_step_deg, d.min_steps_per_cycle / 4),
+        ]
     } else {
-        vec![1.0, 0.5, 0.25]
+        args.iter()
+            .map(|a| {
+                let v: Vec<&str> = a.split(':').collect();
+                (
+                    v[0].parse().unwrap_or(d.step_fraction),
+                    v.get(1).and_then(|x| x.parse().ok()).unwrap_or(d.max_alpha_step_deg),
+                    v.get(2).and_then(|x| x.parse().ok()).unwrap_or(d.min_steps_per_cycle),
+                )
+            })
+            .collect()
     };
-    println!("| motion | step_fraction | steps/cycle | cycles | max dCl | max dCm | Cl_max | Cm_min | ms |");
-    println!("|---|---|---|---|---|---|---|---|---|");
+    println!("| motion | step_fraction | max alpha step (deg) | min steps | steps/cycle | cycles | max dCl | max dCm | Cl_max | Cm_min | ms |");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|");
     for (name, mach, k, mean, amp) in motions {
         let motion = PitchingMotion {
             mean_deg: mean,
@@ -56,23 +70,26 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             reduced_frequency: k,
             axis: 0.25,
         };
-        for &fr in &fractions {
+        for &(fr, da, ms_min) in &policies {
             let opt = DriverOptions {
                 step_fraction: fr,
+                max_alpha_step_deg: da,
+                min_steps_per_cycle: ms_min,
                 ..DriverOptions::default()
             };
             let t0 = std::time::Instant::now();
             let c = model.pitching(mach, &motion, &opt)?;
             let ms = t0.elapsed().as_secs_f64() * 1e3;
             let fine_opt = DriverOptions {
-                steps_per_cycle: Some(10 * c.steps_per_cycle),
+                steps_per_cycle: Some(10 * c.integration_steps_per_cycle),
+                samples_per_cycle: Some(c.steps_per_cycle),
                 ..DriverOptions::default()
             };
             let f = model.pitching(mach, &motion, &fine_opt)?;
             let (dl, dm) = max_diff(&c, &f);
             println!(
-                "| {name} | {fr} | {} | {} | {dl:.2e} | {dm:.2e} | {:.5} | {:.5} | {ms:.1} |",
-                c.steps_per_cycle, c.cycles, c.summary.cl_max, c.summary.cm_min
+                "| {name} | {fr} | {da} | {ms_min} | {} | {} | {dl:.2e} | {dm:.2e} | {:.5} | {:.5} | {ms:.1} |",
+                c.integration_steps_per_cycle, c.cycles, c.summary.cl_max, c.summary.cm_min
             );
         }
     }

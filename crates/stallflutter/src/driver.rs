@@ -42,13 +42,25 @@
 //!
 //! # Integration
 //!
-//! ETDRK4 on `x' = L x + N(t, x)` with the model's stiff diagonal `L` treated exactly, using the
-//! coefficient machinery of [`crate::integrate`] (stages at `t + h/2` and `t + h` see the motion at
-//! those times). The discrete mode is frozen over a step (continuous counters advanced within
-//! it by [`AeroModel::advance`]) and updated at the step end by [`AeroModel::update_mode`] from the
-//! mode at the step start and `dt` (which advances `tau_v` itself), exactly as in
-//! [`crate::integrate::simulate`]. The run starts from the model's steady state at the minimum
-//! incidence and stops when two consecutive cycles agree (see [`DriverOptions`]).
+//! The exponential stepper of [`crate::integrate`] ([`ExpStepper`]) on `x' = L x + N(t, x)`:
+//! the model's stiff diagonal `L` exact, ETDRK4 stages at `t + h/2` and `t + h` seeing the
+//! motion at those times, the slaved non-circulatory states integrated as deviations from
+//! their quasi-steady values, and the mode switches located inside the step on its dense
+//! output, exactly as in [`crate::integrate::simulate`]. The cycle's samples (uniform in
+//! phase, one per step) come from the dense output.
+//!
+//! **Step policy** ([`DriverOptions::steps_for`]): steps per cycle
+//! `N = max(64, T / (0.5 tau_min), 2 pi theta_1 / 0.5 deg)` — the step resolves half the
+//! model's shortest non-stiff time constant (`tau_min` = 1 semichord of travel for the
+//! default Beddoes–Leishman set) and moves the incidence by at most 0.5 deg. The output has
+//! `max(N, 360)` samples per cycle (at most 1 deg of phase apart). Accuracy rule (tested;
+//! measured in `docs/model.md` §10): the converged cycle's Cl and Cm are within 1e-3 of those
+//! at a 10 times finer step at every common phase (measured at most 1.5e-4 over the six NASA
+//! TM-84245 conditions and five harder motions).
+//!
+//! The run starts from the model's steady state at the minimum incidence and, by default,
+//! stops when two consecutive cycles agree; [`RunLength`] runs a fixed number of cycles or a
+//! fixed duration instead.
 
 use crate::aero::{AeroInput, AeroModel, Branch, FlowPhase, MAX_AERO_STATES};
 use crate::error::check_finite;
@@ -129,17 +141,20 @@ pub enum RunLength {
 /// Settings of a driver run.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct DriverOptions {
-    /// Steps per cycle (also the samples per cycle of the output); `None` = automatic, see
-    /// [`DriverOptions::steps_for`].
+    /// Integration steps per cycle; `None` = automatic, see [`DriverOptions::steps_for`].
     pub steps_per_cycle: Option<usize>,
+    /// Output samples per cycle (uniform in phase, from the integrator's dense output);
+    /// `None` = the explicit [`DriverOptions::steps_per_cycle`] if given, else
+    /// `max(steps, 360)` (at most 1 deg of phase apart).
+    pub samples_per_cycle: Option<usize>,
     /// Automatic step: the step is at most this fraction of the model's shortest resolved time
     /// constant ([`AeroModel::resolved_time_scale`]; 1 semichord of travel for the default
-    /// Beddoes–Leishman set). Default 0.25, from the accuracy rule of `docs/model.md` §10.
+    /// Beddoes–Leishman set). Default 0.5, from the accuracy rule of `docs/model.md` §10.
     pub step_fraction: f64,
     /// Automatic step: the incidence changes by at most this much per step (deg), i.e. at least
-    /// `2 pi amplitude / max_alpha_step` steps per cycle. Default 0.25 deg.
+    /// `2 pi amplitude / max_alpha_step` steps per cycle. Default 0.5 deg.
     pub max_alpha_step_deg: f64,
-    /// Automatic step: at least this many steps per cycle (default 128).
+    /// Automatic step: at least this many steps per cycle (default 64).
     pub min_steps_per_cycle: usize,
     /// Cycles always run before testing convergence (>= 2; default 3).
     pub min_cycles: usize,
@@ -156,9 +171,10 @@ impl Default for DriverOptions {
     fn default() -> Self {
         Self {
             steps_per_cycle: None,
-            step_fraction: 0.25,
-            max_alpha_step_deg: 0.25,
-            min_steps_per_cycle: 128,
+            samples_per_cycle: None,
+            step_fraction: 0.5,
+            max_alpha_step_deg: 0.5,
+            min_steps_per_cycle: 64,
             min_cycles: 3,
             max_cycles: 60,
             tolerance: 1e-6,
@@ -193,13 +209,24 @@ impl DriverOptions {
         n.min(1e7) as usize
     }
 
+    /// Output samples per cycle for `steps` integration steps per cycle.
+    pub fn samples_for(&self, steps: usize) -> usize {
+        match (self.samples_per_cycle, self.steps_per_cycle) {
+            (Some(s), _) => s,
+            (None, Some(n)) => n,
+            (None, None) => steps.max(360),
+        }
+    }
+
     fn validate(&self) -> Result<()> {
-        if let Some(n) = self.steps_per_cycle {
-            if !(16..=10_000_000).contains(&n) {
-                return Err(Error::invalid(
-                    "driver.steps_per_cycle",
-                    format!("must be in [16, 1e7], got {n}"),
-                ));
+        for (name, v) in [
+            ("driver.steps_per_cycle", self.steps_per_cycle),
+            ("driver.samples_per_cycle", self.samples_per_cycle),
+        ] {
+            if let Some(n) = v {
+                if !(16..=10_000_000).contains(&n) {
+                    return Err(Error::invalid(name, format!("must be in [16, 1e7], got {n}")));
+                }
             }
         }
         crate::error::check_positive("driver.step_fraction", self.step_fraction)?;
@@ -350,8 +377,12 @@ pub struct PitchingCycle {
     pub omega_rad_s: f64,
     /// Period (s).
     pub period_s: f64,
-    /// Steps per cycle used.
+    /// Output samples per cycle (the cycle has `steps_per_cycle + 1` samples; the name is
+    /// historical: without [`DriverOptions::samples_per_cycle`] it equals the integration
+    /// steps unless those are fewer than 360).
     pub steps_per_cycle: usize,
+    /// Integration steps per cycle used.
+    pub integration_steps_per_cycle: usize,
     /// Cycles run (the last one is reported).
     pub cycles: usize,
     /// Whether the last two cycles agree within the tolerance.
@@ -419,7 +450,7 @@ impl Kinematics {
         let thd = self.theta1 * self.omega * c;
         let thdd = -self.theta1 * self.omega * self.omega * s;
         let r = self.lever * self.chord * thd / self.speed;
-        let alpha = th + r.atan();
+        let alpha = if r == 0.0 { th } else { th + r.atan() };
         let alpha_dot = thd + self.lever * self.chord * thdd / self.speed / (1.0 + r * r);
         (
             th,
@@ -439,6 +470,26 @@ struct Prescribed<'a, A: AeroModel> {
     aero: &'a A,
     kin: Kinematics,
     slaved: Slaving,
+    /// The motion at the last two times asked for (the stages of a step share their times).
+    memo: std::cell::Cell<[(f64, AeroInput, f64); 2]>,
+}
+
+impl<A: AeroModel> Prescribed<'_, A> {
+    /// [`Kinematics::at_with_q_rate`] (inputs and `q'`), remembered for the last two times.
+    #[inline]
+    fn motion(&self, t: f64) -> (AeroInput, f64) {
+        let mut m = self.memo.get();
+        for e in &m {
+            if e.0.to_bits() == t.to_bits() {
+                return (e.1, e.2);
+            }
+        }
+        let (_, inp, qd) = self.kin.at_with_q_rate(t);
+        m[1] = m[0];
+        m[0] = (t, inp, qd);
+        self.memo.set(m);
+        (inp, qd)
+    }
 }
 
 impl<A: AeroModel> Hybrid<MAX_AERO_STATES> for Prescribed<'_, A> {
@@ -466,7 +517,7 @@ impl<A: AeroModel> Hybrid<MAX_AERO_STATES> for Prescribed<'_, A> {
         mode: &A::Mode,
         dx: &mut [f64; MAX_AERO_STATES],
     ) -> AeroInput {
-        let (_, inp) = self.kin.at(t);
+        let (inp, _) = self.motion(t);
         self.aero.derivatives(x, &inp, mode, Branch::AsWritten, dx);
         inp
     }
@@ -513,7 +564,7 @@ impl<A: AeroModel> Hybrid<MAX_AERO_STATES> for Prescribed<'_, A> {
         f: &mut [f64; MAX_AERO_STATES],
         sd: &mut [f64; MAX_AERO_STATES],
     ) -> AeroInput {
-        let (_, inp, q_dot) = self.kin.at_with_q_rate(t);
+        let (inp, q_dot) = self.motion(t);
         self.slaved.fill(inp.alpha, inp.q, s);
         *y = *x;
         if from_z {
@@ -542,8 +593,10 @@ pub fn run_pitching<A: AeroModel>(
     let speed = aero.speed();
     crate::error::check_positive("speed", speed)?;
     let kin = Kinematics::new(motion, speed, chord);
-    let nsteps = opt.steps_for(aero, chord, motion);
+    let nint = opt.steps_for(aero, chord, motion);
+    let nsteps = opt.samples_for(nint);
     let period = 2.0 * PI / kin.omega();
+    // Sample interval h; integration step period / nint.
     let h = period / nsteps as f64;
     let (max_cycles, min_cycles, tail) = match opt.run {
         RunLength::Converged => (opt.max_cycles, opt.min_cycles, None),
@@ -569,8 +622,9 @@ pub fn run_pitching<A: AeroModel>(
         aero,
         kin,
         slaved: Slaving::of(aero, 0),
+        memo: std::cell::Cell::new([(f64::NAN, AeroInput::default(), 0.0); 2]),
     };
-    let mut st = ExpStepper::new(sys, h, Scheme::Etdrk4, 0.0, x, mode);
+    let mut st = ExpStepper::new(sys, period / nint as f64, Scheme::Etdrk4, 0.0, x, mode);
 
     // `t` is the global time (s) for the motion; `i` the index within the cycle.
     let sample = |x: &[f64; MAX_AERO_STATES], mode: &A::Mode, i: usize, t: f64| -> CycleSample {
@@ -598,18 +652,26 @@ pub fn run_pitching<A: AeroModel>(
 
     let mut prev: Vec<CycleSample> = Vec::new();
     let mut cur: Vec<CycleSample> = Vec::with_capacity(nsteps + 1);
-    let mut first = sample(st.state(), st.mode(), 0, 0.0);
+    let mut first: Option<CycleSample> = None;
     let mut cycles = 0;
     let mut diff = f64::INFINITY;
     let n = aero.n_states();
-    let eps = 1e-9 * h;
+    let eps = 1e-9 * h.min(period / nint as f64);
     loop {
-        cur.clear();
-        cur.push(first);
-        // Sample times from integer indices: every cycle samples the same phases exactly.
+        // Sample times from integer indices: every cycle samples the same phases exactly. A
+        // fixed-length run samples only its last two cycles (the reported one and the one it
+        // is compared with).
         let base = cycles * nsteps;
         let t_end = (base + nsteps) as f64 * h;
-        let mut next = 1;
+        let sampled = matches!(opt.run, RunLength::Converged) || cycles + 2 >= max_cycles;
+        cur.clear();
+        if sampled {
+            cur.push(match first {
+                Some(f) => f,
+                None => sample(st.state(), st.mode(), 0, base as f64 * h),
+            });
+        }
+        let mut next = if sampled { 1 } else { nsteps + 1 };
         let res = st.advance_to(
             t_end,
             |x| x[..n].iter().all(|v| v.is_finite()),
@@ -620,7 +682,7 @@ pub fn run_pitching<A: AeroModel>(
                         break;
                     }
                     let s = if (t - seg.t1).abs() <= eps {
-                        sample(&seg.end_state, &seg.end_mode, next, t)
+                        sample(seg.end_state, &seg.end_mode, next, t)
                     } else {
                         let m = aero.advance(&seg.mode, t - seg.t0);
                         sample(&seg.state_at(t), &m, next, t)
@@ -637,7 +699,7 @@ pub fn run_pitching<A: AeroModel>(
                 kin.phase(stop.t).to_degrees()
             )));
         }
-        if cur.len() != nsteps + 1 {
+        if sampled && cur.len() != nsteps + 1 {
             return Err(Error::Numerical(format!(
                 "cycle {} has {} samples instead of {}",
                 cycles + 1,
@@ -646,7 +708,7 @@ pub fn run_pitching<A: AeroModel>(
             )));
         }
         cycles += 1;
-        if !prev.is_empty() {
+        if sampled && !prev.is_empty() {
             diff = prev
                 .iter()
                 .zip(&cur)
@@ -661,10 +723,13 @@ pub fn run_pitching<A: AeroModel>(
         if (cycles >= min_cycles && diff < opt.tolerance) || cycles >= max_cycles {
             break;
         }
-        first = cur[nsteps];
-        first.phase_deg = -90.0;
-        first.t_s = 0.0;
-        std::mem::swap(&mut prev, &mut cur);
+        if sampled {
+            let mut f = cur[nsteps];
+            f.phase_deg = -90.0;
+            f.t_s = 0.0;
+            first = Some(f);
+            std::mem::swap(&mut prev, &mut cur);
+        }
     }
     if let Some(seconds) = tail {
         // The rest of a fixed duration after the last whole cycle (not reported).
@@ -680,6 +745,7 @@ pub fn run_pitching<A: AeroModel>(
         omega_rad_s: kin.omega(),
         period_s: period,
         steps_per_cycle: nsteps,
+        integration_steps_per_cycle: nint,
         cycles,
         converged: diff < opt.tolerance,
         cycle_difference: diff,

@@ -386,7 +386,7 @@ pub struct Stopped {
 
 /// One accepted interval `[t0, t1]` of an [`ExpStepper`], with its dense output.
 #[derive(Debug, Clone, Copy)]
-pub struct Segment<M, E, const N: usize> {
+pub struct Segment<'a, M, E, const N: usize> {
     /// Start of the interval (s).
     pub t0: f64,
     /// End of the interval (s): the end of the step or a located guard crossing.
@@ -394,9 +394,9 @@ pub struct Segment<M, E, const N: usize> {
     /// Mode during the interval (as set at `t0`; advance it with [`Hybrid::advance_mode`]).
     pub mode: M,
     /// State at `t1`.
-    pub end_state: [f64; N],
+    pub end_state: &'a [f64; N],
     /// Evaluation at `t1` in [`Segment::end_mode`].
-    pub end_eval: E,
+    pub end_eval: &'a E,
     /// Mode from `t1` on.
     pub end_mode: M,
     /// Whether the mode changed at `t1`.
@@ -404,13 +404,13 @@ pub struct Segment<M, E, const N: usize> {
     /// Whether `t1` is a located guard crossing.
     pub event: bool,
     len: f64,
-    y0: [f64; N],
-    f0: [f64; N],
-    y1: [f64; N],
-    f1: [f64; N],
+    y0: &'a [f64; N],
+    f0: &'a [f64; N],
+    y1: &'a [f64; N],
+    f1: &'a [f64; N],
 }
 
-impl<M, E, const N: usize> Segment<M, E, N> {
+impl<M, E, const N: usize> Segment<'_, M, E, N> {
     #[inline]
     fn basis(&self, t: f64) -> [f64; 4] {
         let s = (t - self.t0) / self.len;
@@ -714,67 +714,69 @@ impl<S: Hybrid<N>, const N: usize> ExpStepper<S, N> {
                     *v = 0.0;
                 }
             }
-            let mut end = self.eval_z(t0 + len, &z1, &full);
+            let mut att = self.eval_z(t0 + len, &z1, &full);
             self.stats.rhs_evaluations += 1;
-            if !admissible(&end.y) {
+            if !admissible(&att.y) {
                 return Err(Stopped { t: self.t });
             }
-            let ng = self.sys.guards(t0 + len, &end.y, &end.ev, &full, &mut end.g);
-            let mut seg = Segment {
-                t0,
-                t1: t0 + len,
-                mode,
-                end_state: end.y,
-                end_eval: end.ev,
-                end_mode: full,
-                mode_changed: false,
-                event: false,
-                len,
-                y0: self.cur.y,
-                f0: self.cur.f,
-                y1: end.y,
-                f1: end.f,
-            };
+            let ng = self.sys.guards(t0 + len, &att.y, &att.ev, &full, &mut att.g);
             let crossed = ng == self.ng
-                && (0..ng).any(|i| side(self.cur.g[i]) != side(end.g[i]))
+                && (0..ng).any(|i| side(self.cur.g[i]) != side(att.g[i]))
                 && self.locate
                 && self.short < MAX_SHORT_EVENTS;
-            let (elapsed, end) = if crossed {
-                let (theta, p) = self.locate_crossing(&seg, ng, end);
+            let located = if crossed {
+                let (theta, p) = self.locate_crossing(t0, len, &mode, ng, &att);
                 self.stats.events += 1;
                 self.short = if theta < 0.125 { self.short + 1 } else { 0 };
-                seg.t1 = t0 + theta * len;
-                seg.event = true;
-                (theta * len, p)
+                Some((theta, p))
             } else {
                 self.short = 0;
-                (len, end)
+                None
+            };
+            let (t1, elapsed, end) = match &located {
+                Some((theta, p)) => (t0 + theta * len, theta * len, p),
+                None => (t0 + len, len, &att),
             };
             let mut new_mode = mode;
             let changed = self
                 .sys
-                .update_mode(seg.t1, &end.y, &end.ev, &mut new_mode, elapsed);
-            self.t = seg.t1;
-            self.mode = new_mode;
-            self.cur = end;
-            self.ng = ng;
-            if changed {
+                .update_mode(t1, &end.y, &end.ev, &mut new_mode, elapsed);
+            let next = if changed {
+                self.mode = new_mode;
                 self.set_mode();
-                self.refresh();
                 self.stats.rhs_evaluations += 1;
-            }
+                let mut p = self.eval_y(t1, &end.y, &new_mode);
+                self.ng = self.sys.guards(t1, &end.y, &p.ev, &new_mode, &mut p.g);
+                p
+            } else {
+                self.mode = new_mode;
+                self.ng = ng;
+                *end
+            };
             self.stats.steps += 1;
-            seg.end_state = self.cur.y;
-            seg.end_eval = self.cur.ev;
-            seg.end_mode = self.mode;
-            seg.mode_changed = changed;
-            on_segment(&seg);
+            on_segment(&Segment {
+                t0,
+                t1,
+                mode,
+                end_state: &next.y,
+                end_eval: &next.ev,
+                end_mode: new_mode,
+                mode_changed: changed,
+                event: located.is_some(),
+                len,
+                y0: &self.cur.y,
+                f0: &self.cur.f,
+                y1: &att.y,
+                f1: &att.f,
+            });
+            self.t = t1;
+            self.cur = next;
         }
         Ok(())
     }
 
     /// Evaluate the dense output of `seg` at fraction `theta` of its step.
-    fn point(&mut self, seg: &Segment<S::Mode, S::Eval, N>, theta: f64) -> Point<S::Eval, N> {
+    fn point(&mut self, seg: &Segment<'_, S::Mode, S::Eval, N>, theta: f64) -> Point<S::Eval, N> {
         let t = seg.t0 + theta * seg.len;
         let y = seg.state_at(t);
         let m = self.sys.advance_mode(&seg.mode, theta * seg.len);
@@ -786,7 +788,12 @@ impl<S: Hybrid<N>, const N: usize> ExpStepper<S, N> {
 
     /// Guard `i` on the dense output of `seg` at fraction `theta`, without a right-hand side
     /// (for guards that do not need the evaluation: the current one is passed stale).
-    fn guard_on_dense(&self, seg: &Segment<S::Mode, S::Eval, N>, theta: f64, i: usize) -> f64 {
+    fn guard_on_dense(
+        &self,
+        seg: &Segment<'_, S::Mode, S::Eval, N>,
+        theta: f64,
+        i: usize,
+    ) -> f64 {
         let t = seg.t0 + theta * seg.len;
         let y = seg.state_at(t);
         let m = self.sys.advance_mode(&seg.mode, theta * seg.len);
@@ -799,13 +806,31 @@ impl<S: Hybrid<N>, const N: usize> ExpStepper<S, N> {
     /// the step, on the new side of the crossing, and the values there.
     fn locate_crossing(
         &mut self,
-        seg: &Segment<S::Mode, S::Eval, N>,
+        t0: f64,
+        len: f64,
+        mode: &S::Mode,
         ng: usize,
-        end: Point<S::Eval, N>,
+        end: &Point<S::Eval, N>,
     ) -> (f64, Point<S::Eval, N>) {
-        let g0 = self.cur.g;
+        let cur = self.cur;
+        let seg = &Segment {
+            t0,
+            t1: t0 + len,
+            mode: *mode,
+            end_state: &end.y,
+            end_eval: &end.ev,
+            end_mode: *mode,
+            mode_changed: false,
+            event: false,
+            len,
+            y0: &cur.y,
+            f0: &cur.f,
+            y1: &end.y,
+            f1: &end.f,
+        };
+        let g0 = cur.g;
         let mut hi = 1.0;
-        let mut p_hi = end;
+        let mut p_hi = *end;
         let mut located = 0u64;
         for _ in 0..ng {
             // The first not yet located guard that changes sign on [0, hi].
@@ -1049,7 +1074,7 @@ impl<A: AeroModel> Hybrid<MAX_STATES> for Aeroelastic<'_, A> {
 }
 
 /// An accepted interval of the aeroelastic integrator.
-pub type AeroelasticSegment<A> = Segment<<A as AeroModel>::Mode, Eval, MAX_STATES>;
+pub type AeroelasticSegment<'a, A> = Segment<'a, <A as AeroModel>::Mode, Eval, MAX_STATES>;
 
 /// The hybrid state `(t, y, mode)` of an aeroelastic system and its exponential stepper with
 /// event location: the public way to advance the system over a time span (used by
@@ -1198,7 +1223,7 @@ impl<A: AeroModel> Recorder<'_, A> {
                 break;
             }
             if (t - seg.t1).abs() <= eps {
-                self.sample(j, t, &seg.end_state, &seg.end_mode, Some(&seg.end_eval));
+                self.sample(j, t, seg.end_state, &seg.end_mode, Some(seg.end_eval));
             } else if self.series.is_some() {
                 let y = seg.state_at(t);
                 let m = self.sys.aero.advance(&seg.mode, t - seg.t0);
@@ -1217,10 +1242,10 @@ impl<A: AeroModel> Recorder<'_, A> {
             self.next += 1;
         }
         if seg.mode_changed {
-            let before = self.sys.diagnostics(&seg.end_state, &seg.mode, &seg.end_eval.input);
+            let before = self.sys.diagnostics(seg.end_state, &seg.mode, &seg.end_eval.input);
             let after = self
                 .sys
-                .diagnostics(&seg.end_state, &seg.end_mode, &seg.end_eval.input);
+                .diagnostics(seg.end_state, &seg.end_mode, &seg.end_eval.input);
             if before.phase != after.phase
                 && matches!(
                     after.phase,

@@ -169,3 +169,119 @@ fn a_cycle_compared_with_its_own_digitized_loop_has_small_errors() {
         .fold(f64::MIN, f64::max);
     assert_eq!(r.cl_max_measured, Some(max));
 }
+
+/// The largest differences in Cl and Cm between a cycle and the cycle at 10x its steps, at the
+/// common phases.
+fn refinement_error(mach: f64, motion: &PitchingMotion, opt: &DriverOptions) -> (f64, f64) {
+    let m = model(AeroKind::Bl);
+    let c = m.pitching(mach, motion, opt).unwrap();
+    let fine = DriverOptions {
+        steps_per_cycle: Some(10 * c.integration_steps_per_cycle),
+        samples_per_cycle: Some(c.steps_per_cycle),
+        ..*opt
+    };
+    let f = m.pitching(mach, motion, &fine).unwrap();
+    assert!(c.converged && f.converged);
+    assert_eq!(f.steps_per_cycle, c.steps_per_cycle);
+    let mut e = (0.0f64, 0.0f64);
+    for (j, s) in c.samples.iter().enumerate() {
+        let g = &f.samples[j];
+        assert!((s.phase_deg - g.phase_deg).abs() < 1e-9);
+        e.0 = e.0.max((s.cl - g.cl).abs());
+        e.1 = e.1.max((s.cm - g.cm).abs());
+    }
+    e
+}
+
+#[test]
+fn automatic_step_meets_the_accuracy_rule() {
+    // The rule of the step policy: the converged cycle's Cl and Cm within 1e-3 of a 10x finer
+    // step at every phase of the output: deep stall at k = 0.1 (frame 10022 conditions: 129
+    // steps), the same at M = 0.1 (the worst measured case: 126 steps) and quasi-static stall
+    // at k = 0.01 (frame 9221: 1257 steps). Measured 1.0e-4, 1.5e-4 and 1.8e-5 at the
+    // steps' own phases.
+    let policy = DriverOptions::default();
+    for (mach, k, mean, amp) in [
+        (0.301, 0.098, 12.0, 9.9),
+        (0.1, 0.1, 12.0, 10.0),
+        (0.302, 0.01, 9.9, 9.9),
+    ] {
+        let motion = PitchingMotion {
+            mean_deg: mean,
+            amplitude_deg: amp,
+            reduced_frequency: k,
+            axis: 0.25,
+        };
+        let (dl, dm) = refinement_error(mach, &motion, &policy);
+        assert!(dl < 1e-3 && dm < 1e-3, "M {mach} k {k}: dCl {dl:.2e} dCm {dm:.2e}");
+    }
+    // The output samples every degree of phase (from the dense output) at 129 steps.
+    let motion = PitchingMotion {
+        mean_deg: 12.0,
+        amplitude_deg: 9.9,
+        reduced_frequency: 0.098,
+        axis: 0.25,
+    };
+    let c = model(AeroKind::Bl)
+        .pitching(0.301, &motion, &DriverOptions::default())
+        .unwrap();
+    assert_eq!((c.steps_per_cycle, c.integration_steps_per_cycle), (360, 129));
+}
+
+#[test]
+fn fixed_cycles_and_fixed_duration_runs() {
+    use stallflutter::driver::RunLength;
+    let motion = PitchingMotion {
+        mean_deg: 12.0,
+        amplitude_deg: 9.9,
+        reduced_frequency: 0.098,
+        axis: 0.25,
+    };
+    let m = model(AeroKind::Bl);
+    let conv = m
+        .pitching(0.301, &motion, &DriverOptions::default())
+        .unwrap();
+    let five = m
+        .pitching(
+            0.301,
+            &motion,
+            &DriverOptions {
+                run: RunLength::Cycles { cycles: 7 },
+                ..DriverOptions::default()
+            },
+        )
+        .unwrap();
+    assert_eq!(five.cycles, 7);
+    // Converged after 4 cycles: the 7th cycle is the same periodic cycle (within the
+    // convergence tolerance).
+    for (a, b) in conv.samples.iter().zip(&five.samples) {
+        assert!((a.cl - b.cl).abs() < 1e-6 && (a.cm - b.cm).abs() < 1e-6);
+    }
+    // 20 s of motion: floor(20 / T) whole cycles, the last one reported.
+    let dur = m
+        .pitching(
+            0.301,
+            &motion,
+            &DriverOptions {
+                run: RunLength::Duration { seconds: 20.0 },
+                ..DriverOptions::default()
+            },
+        )
+        .unwrap();
+    assert_eq!(dur.cycles, (20.0 / dur.period_s).floor() as usize);
+    assert!(dur.converged && dur.cycles > 100);
+    assert_eq!(dur.samples.len(), dur.steps_per_cycle + 1);
+    // A duration shorter than two periods is an error naming the field.
+    let e = m
+        .pitching(
+            0.301,
+            &motion,
+            &DriverOptions {
+                run: RunLength::Duration { seconds: 0.2 },
+                ..DriverOptions::default()
+            },
+        )
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("driver.run.seconds"), "{e}");
+}

@@ -312,8 +312,9 @@ pub struct BeddoesLeishman {
 #[derive(Debug, Clone, Copy)]
 struct Terms {
     loads: AeroLoads,
-    /// Potential normal force `Cn_p`.
+    /// Potential normal force `Cn_p` and moment `Cm_p`.
     cnp: f64,
+    cmp: f64,
     /// Effective angle of attack `alpha_E` (rad).
     ae: f64,
     /// Kirchhoff factor `((1 + sqrt f_a)/2)^2` and its derivative in `f_a`.
@@ -567,39 +568,75 @@ impl BeddoesLeishman {
         }
     }
 
-    /// Loads and the terms the derivatives share with them (Eq. 5, 12, 20–24, 29–31).
+    /// The terms the loads and the derivatives share (Eq. 5, 12, 16): the loads are left
+    /// empty (see [`BeddoesLeishman::with_loads`]).
     #[inline]
-    fn terms(&self, x: &[f64], alpha: f64, q: f64, mode: &BlMode, branch: Branch) -> Terms {
+    fn shared(&self, x: &[f64], alpha: f64, q: f64) -> Terms {
         let (cnp, cmp) = self.potential(x, alpha, q);
         let ae = self.alpha_e(x);
         if !self.full() {
-            let cm_ea = cmp + cnp * (self.x_ea - 0.25);
             return Terms {
-                loads: AeroLoads {
-                    cn: cnp,
-                    cm: cmp,
-                    ct: 0.0,
-                    cl: cnp,
-                    cm_ea,
-                },
+                loads: AeroLoads::default(),
                 cnp,
+                cmp,
                 ae,
                 kf: 1.0,
                 dkf: 0.0,
             };
         }
+        let fa = x[X_FA].clamp(0.0, 1.0);
+        let sf = fa.sqrt().max(1e-6);
+        let hk = 0.5 * (1.0 + sf);
+        Terms {
+            loads: AeroLoads::default(),
+            cnp,
+            cmp,
+            ae,
+            kf: hk * hk,
+            dkf: hk / (2.0 * sf),
+        }
+    }
+
+    /// The shared terms with the loads (Eq. 5, 12, 20–24, 29–31).
+    #[inline]
+    fn terms(&self, x: &[f64], alpha: f64, q: f64, mode: &BlMode, branch: Branch) -> Terms {
+        let mut t = self.shared(x, alpha, q);
+        self.with_loads(x, alpha, q, mode, branch, &mut t);
+        t
+    }
+
+    /// Fill the loads of the shared terms `t`.
+    #[inline]
+    fn with_loads(
+        &self,
+        x: &[f64],
+        alpha: f64,
+        q: f64,
+        mode: &BlMode,
+        branch: Branch,
+        t: &mut Terms,
+    ) {
+        let _ = q;
+        let (cnp, cmp, ae) = (t.cnp, t.cmp, t.ae);
+        if !self.full() {
+            let cm_ea = cmp + cnp * (self.x_ea - 0.25);
+            t.loads = AeroLoads {
+                cn: cnp,
+                cm: cmp,
+                ct: 0.0,
+                cl: cnp,
+                cm_ea,
+            };
+            return;
+        }
         let p = &self.p;
         let fa = x[X_FA].clamp(0.0, 1.0);
         let fb = x[X_FB].clamp(0.0, 1.0);
         let fh = self.fhat(fa, fb, branch);
-        let sqrt_fa = fa.sqrt();
-        let sf = sqrt_fa.max(1e-6);
-        let hk = 0.5 * (1.0 + sf);
-        let (kf, dkf) = (hk * hk, hk / (2.0 * sf));
         let cn_c = p.cn_alpha * ae;
-        let cnf = kf * cn_c;
+        let cnf = t.kf * cn_c;
         let cmf = (p.k0 + p.k1 * (1.0 - fh) + p.k2 * (PI * self.pow_m(fh)).sin()) * cn_c + p.cm0;
-        let ctf = p.eta * p.cn_alpha * sqrt_fa * ae * ae;
+        let ctf = p.eta * p.cn_alpha * fa.sqrt() * ae * ae;
         let cnv = x[X_CNV];
         let cmv = mode.cmv_factor * cnv;
         let cn = cnp + cnf + cnv - cn_c;
@@ -609,19 +646,13 @@ impl BeddoesLeishman {
         let sign = if self.opt.lift_ct_plus { 1.0 } else { -1.0 };
         let cl = cn * ca + sign * ct * sa;
         let cm_ea = cn * (self.x_ea - 0.25) + cm;
-        Terms {
-            loads: AeroLoads {
-                cn,
-                cm,
-                ct,
-                cl,
-                cm_ea,
-            },
-            cnp,
-            ae,
-            kf,
-            dkf,
-        }
+        t.loads = AeroLoads {
+            cn,
+            cm,
+            ct,
+            cl,
+            cm_ea,
+        };
     }
 
     /// State derivatives from the shared terms (Eq. 6, 13, 16, 18, 21).
@@ -746,7 +777,8 @@ impl AeroModel for BeddoesLeishman {
         branch: Branch,
         dx: &mut [f64],
     ) {
-        let t = self.terms(x, input.alpha, input.q, mode, branch);
+        let _ = branch;
+        let t = self.shared(x, input.alpha, input.q);
         self.derivatives_from(x, input.alpha, input.q, mode, &t, dx);
     }
 
