@@ -372,35 +372,89 @@ struct Crossing {
     nonsmooth: Vec<String>,
 }
 
-/// Largest real part among complex pairs (1/s) at `sys`'s equilibrium, and that pair's
-/// frequency (Hz).
-fn growth<A: AeroModel>(
-    sys: &System<A>,
-    guess: Option<&StateVec>,
-    branch: Branch,
-) -> Result<(f64, f64, Equilibrium<A>)> {
-    let eq = equilibrium(sys, guess)?;
-    let j = jacobian(sys, &eq.state, &eq.mode, branch);
-    let ev = eigenvalues(&j);
+/// Largest real part among complex pairs (1/s) of the Jacobian `j`, and that pair's frequency
+/// (Hz); `-inf` without complex pairs.
+fn growth_of(j: &DMatrix<f64>) -> (f64, f64) {
+    let ev = eigenvalues(j);
     let (modes, _) = modes_of(&ev);
-    let best = modes
-        .iter()
-        .max_by(|a, b| a.real.total_cmp(&b.real))
-        .copied();
-    match best {
-        Some(m) => Ok((m.real, m.frequency_hz, eq)),
-        None => Ok((f64::NEG_INFINITY, 0.0, eq)),
+    match modes.iter().max_by(|a, b| a.real.total_cmp(&b.real)) {
+        Some(m) => (m.real, m.frequency_hz),
+        None => (f64::NEG_INFINITY, 0.0),
+    }
+}
+
+/// One airspeed of the flutter search: its equilibrium (the same for both one-sided
+/// linearisations) and, per branch, the Jacobian and growth once computed.
+struct Point<A: AeroModel> {
+    speed: f64,
+    eq: Equilibrium<A>,
+    jac: [Option<DMatrix<f64>>; 2],
+    growth: [Option<(f64, f64)>; 2],
+}
+
+/// The airspeeds evaluated so far, shared by the searches of both branches: an equilibrium is
+/// found once per airspeed, and where the two one-sided Jacobians are identical (no kink at
+/// the equilibrium, e.g. zero preset) the eigenvalues are computed once.
+struct Memo<'m, A: AeroModel> {
+    make: &'m dyn Fn(f64) -> System<A>,
+    points: Vec<Point<A>>,
+}
+
+impl<A: AeroModel> Memo<'_, A> {
+    /// Growth and frequency at airspeed `u` for `branch`, and the equilibrium there (found
+    /// from `guess` the first time `u` is asked for).
+    fn growth(
+        &mut self,
+        u: f64,
+        guess: Option<&StateVec>,
+        branch: Branch,
+    ) -> Result<(f64, f64, StateVec)> {
+        let b = usize::from(branch == Branch::Second);
+        let k = match self.points.iter().position(|p| p.speed.to_bits() == u.to_bits()) {
+            Some(k) => k,
+            None => {
+                let eq = equilibrium(&(self.make)(u), guess)?;
+                self.points.push(Point {
+                    speed: u,
+                    eq,
+                    jac: [None, None],
+                    growth: [None, None],
+                });
+                self.points.len() - 1
+            }
+        };
+        let sys = (self.make)(u);
+        let p = &mut self.points[k];
+        if p.growth[b].is_none() {
+            let j = jacobian(&sys, &p.eq.state, &p.eq.mode, branch);
+            let same = p.jac[1 - b].as_ref() == Some(&j);
+            p.growth[b] = Some(match (same, p.growth[1 - b]) {
+                (true, Some(g)) => g,
+                _ => growth_of(&j),
+            });
+            p.jac[b] = Some(j);
+        }
+        let (g, f) = p.growth[b].unwrap_or((f64::NEG_INFINITY, 0.0));
+        Ok((g, f, p.eq.state))
+    }
+
+    /// Non-smooth features at the equilibrium of airspeed `u` (evaluated before).
+    fn nonsmooth(&self, u: f64) -> Vec<String> {
+        self.points
+            .iter()
+            .find(|p| p.speed.to_bits() == u.to_bits())
+            .map(|p| p.eq.nonsmooth.clone())
+            .unwrap_or_default()
     }
 }
 
 fn search<A: AeroModel>(
-    make: &dyn Fn(f64) -> System<A>,
+    memo: &mut Memo<'_, A>,
     opt: &FlutterOptions,
     branch: Branch,
 ) -> Result<Option<Crossing>> {
     let mut u0 = opt.speed_min;
-    let (g0, _, eq0) = growth(&make(u0), None, branch)?;
-    let mut guess = eq0.state;
+    let (g0, _, mut guess) = memo.growth(u0, None, branch)?;
     if g0 > 0.0 {
         return Err(Error::invalid(
             "flutter.speed_min_m_s",
@@ -409,15 +463,15 @@ fn search<A: AeroModel>(
     }
     while u0 < opt.speed_max {
         let u1 = (u0 + opt.speed_step).min(opt.speed_max);
-        let (g1, _, eq1) = growth(&make(u1), Some(&guess), branch)?;
+        let (g1, _, eq1) = memo.growth(u1, Some(&guess), branch)?;
         if g1 > 0.0 {
             // Brent on g(U) in [u0, u1].
             let mut last_guess = guess;
             let mut err: Option<Error> = None;
             let f = |u: f64| -> f64 {
-                match growth(&make(u), Some(&last_guess), branch) {
+                match memo.growth(u, Some(&last_guess), branch) {
                     Ok((g, _, eq)) => {
-                        last_guess = eq.state;
+                        last_guess = eq;
                         if g.is_finite() {
                             g
                         } else {
@@ -439,14 +493,14 @@ fn search<A: AeroModel>(
                 return Err(e);
             }
             let u = root.map_err(|e| Error::Numerical(format!("Brent flutter search: {e:?}")))?;
-            let (_, freq, eq) = growth(&make(u), Some(&guess), branch)?;
+            let (_, freq, _) = memo.growth(u, Some(&guess), branch)?;
             return Ok(Some(Crossing {
                 speed: u,
                 freq_hz: freq,
-                nonsmooth: eq.nonsmooth,
+                nonsmooth: memo.nonsmooth(u),
             }));
         }
-        guess = eq1.state;
+        guess = eq1;
         u0 = u1;
     }
     Ok(None)
@@ -463,8 +517,12 @@ pub fn flutter_speed<A: AeroModel>(
     make: &dyn Fn(f64) -> System<A>,
     opt: &FlutterOptions,
 ) -> Result<Flutter> {
-    let a = search(make, opt, Branch::First)?;
-    let b = search(make, opt, Branch::Second)?;
+    let mut memo = Memo {
+        make,
+        points: Vec::new(),
+    };
+    let a = search(&mut memo, opt, Branch::First)?;
+    let b = search(&mut memo, opt, Branch::Second)?;
     match (a, b) {
         (None, None) => Ok(Flutter::None {
             speed_max_m_s: opt.speed_max,
