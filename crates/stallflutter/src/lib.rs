@@ -32,6 +32,7 @@ pub mod stability;
 pub mod structure;
 pub mod sweep;
 pub mod system;
+pub mod ua_driver;
 
 pub use case::{AeroKind, Case};
 pub use error::{Error, Result};

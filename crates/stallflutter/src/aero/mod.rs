@@ -11,6 +11,8 @@
 //! which removes the stiffness of the non-circulatory states of Beddoes–Leishman.
 
 pub mod beddoes_leishman;
+pub mod openfast_ua;
+pub mod polar;
 pub mod potential;
 pub mod theodorsen;
 
