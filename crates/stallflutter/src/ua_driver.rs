@@ -228,18 +228,19 @@ impl DriverFile {
             _ => 0.5,
         };
         let sim_mod = num("SimMod")?;
-        let sim_mod =
-            match sim_mod as i64 {
-                1 if sim_mod == 1.0 => 1,
-                2 if sim_mod == 2.0 => 2,
-                _ => return Err(dvr_err(
+        let sim_mod = match sim_mod as i64 {
+            1 if sim_mod == 1.0 => 1,
+            2 if sim_mod == 2.0 => 2,
+            _ => {
+                return Err(dvr_err(
                     source,
                     line_of("SimMod"),
                     format!(
                         "SimMod must be 1 (reduced frequency) or 2 (time series), got {sim_mod}"
                     ),
-                )),
-            };
+                ))
+            }
+        };
         let out_root_name = text_of("OutRootName").unwrap_or_else(|| stem.to_string());
         let use_cm = flag("UseCm")?;
         let mut f = Self {
@@ -478,18 +479,18 @@ pub fn run(d: &DriverFile) -> Result<UaDriverRun> {
     })
 }
 
-/// Fortran `ES19.5E3`: `-1.30518E-001`, right-justified in 19 characters.
+/// The one-blank delimiter and Fortran `ES19.5E3`: `-1.30518E-001` right-justified in 20.
 fn es19(v: f64) -> String {
     let s = format!("{v:.5e}");
     let (m, e) = s.split_once('e').unwrap_or((&s, "0"));
     let e: i32 = e.parse().unwrap_or(0);
     let sign = if e < 0 { '-' } else { '+' };
-    format!("{:>19}", format!("{m}E{sign}{:03}", e.abs()))
+    format!("{:>20}", format!("{m}E{sign}{:03}", e.abs()))
 }
 
 impl UaDriverRun {
     /// The run in OpenFAST's text format: 6 preamble lines, channel names, units, one row per
-    /// time (`F19.6` time, `ES19.5E3` values). `node_prefix` writes the channel names of the
+    /// time (`F19.6` time, then a blank and `ES19.5E3` per value). `node_prefix` writes the channel names of the
     /// current OpenFAST driver (`AB1N001Alpha`, ...); without it, those of `UA2.out`
     /// (no prefix, no quasi-steady channels).
     pub fn to_out_text(&self, node_prefix: bool) -> String {
@@ -508,11 +509,12 @@ impl UaDriverRun {
             } else {
                 c.clone()
             };
-            s.push_str(&format!("{name:>19}"));
+            // Time in A19; every other column is the one-blank delimiter and A19.
+            s.push_str(&format!("{:>w$}", name, w = if i == 0 { 19 } else { 20 }));
         }
         s.push('\n');
-        for u in self.units.iter().take(ncol) {
-            s.push_str(&format!("{u:>19}"));
+        for (i, u) in self.units.iter().take(ncol).enumerate() {
+            s.push_str(&format!("{:>w$}", u, w = if i == 0 { 19 } else { 20 }));
         }
         s.push('\n');
         for r in &self.rows {
