@@ -277,9 +277,8 @@ pub(crate) fn load_case(path: Option<&Path>) -> Result<Case> {
     match path {
         None => Ok(Case::dos_santos_2017()),
         Some(p) => {
-            let text = std::fs::read_to_string(p)
-                .map_err(|e| user(format!("cannot read case file {}: {e}", p.display())))?;
-            Case::from_toml_str(&text).map_err(|e| user(format!("{}: {e}", p.display())))
+            // Reads the case's [aero.polar] file relative to the case file, too.
+            Case::from_toml_file(p).map_err(|e| user(format!("{}: {e}", p.display())))
         }
     }
 }

@@ -286,6 +286,12 @@ pub enum AeroKind {
     /// Theodorsen's frequency-domain theory, for the flutter search only (p-k method,
     /// [`crate::aero::theodorsen`]).
     Theodorsen,
+    /// OpenFAST UnsteadyAero Beddoes–Leishman, Gonzalez variant (`UAMod = 2`), discrete in time;
+    /// needs `[aero.polar]` ([`crate::aero::openfast_ua`]).
+    UaBlGonzalez,
+    /// OpenFAST UnsteadyAero Beddoes–Leishman, Minnema/Pierce variant (`UAMod = 3`), discrete in
+    /// time; needs `[aero.polar]`.
+    UaBlMinnemaPierce,
 }
 
 impl AeroKind {
@@ -297,7 +303,14 @@ impl AeroKind {
             AeroKind::Wagner => "wagner",
             AeroKind::QuasiSteady => "quasi-steady",
             AeroKind::Theodorsen => "theodorsen",
+            AeroKind::UaBlGonzalez => "ua-bl-gonzalez",
+            AeroKind::UaBlMinnemaPierce => "ua-bl-minnema-pierce",
         }
+    }
+
+    /// True for the discrete-time UnsteadyAero models (no eigenvalue analysis).
+    pub fn is_discrete_time(self) -> bool {
+        matches!(self, AeroKind::UaBlGonzalez | AeroKind::UaBlMinnemaPierce)
     }
 }
 
@@ -310,11 +323,13 @@ impl std::str::FromStr for AeroKind {
             "wagner" => Ok(AeroKind::Wagner),
             "quasi-steady" => Ok(AeroKind::QuasiSteady),
             "theodorsen" => Ok(AeroKind::Theodorsen),
+            "ua-bl-gonzalez" => Ok(AeroKind::UaBlGonzalez),
+            "ua-bl-minnema-pierce" => Ok(AeroKind::UaBlMinnemaPierce),
             _ => Err(Error::invalid(
                 "aero.model",
                 format!(
                     "unknown model `{s}` (expected `bl`, `bl-attached`, `wagner`, \
-                     `quasi-steady` or `theodorsen`)"
+                     `quasi-steady`, `theodorsen`, `ua-bl-gonzalez` or `ua-bl-minnema-pierce`)"
                 ),
             )),
         }
@@ -331,6 +346,66 @@ pub struct AeroCase {
     /// ([`BlParams::naca0012_dos_santos`]), used only by the `bl` models.
     #[serde(default = "BlParams::naca0012_dos_santos")]
     pub beddoes_leishman: BlParams,
+    /// A static polar (`[aero.polar]`): table-driven separation for `bl`/`bl-attached`, and the
+    /// airfoil of the UnsteadyAero models.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub polar: Option<PolarCase>,
+}
+
+/// Separation law of the BL models with a polar.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum Separation {
+    /// `f(alpha)` and the moment's centre of pressure from the table.
+    #[default]
+    Table,
+    /// The Kirchhoff law (Eq. 15, 20) with the fitted (or the case's) constants.
+    Fit,
+}
+
+/// Where the BL constants come from when a polar is given.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum ParameterSource {
+    /// The polar's classic fit and UA block (see [`crate::aero::polar_bl`]).
+    #[default]
+    Polar,
+    /// `[aero.beddoes_leishman]`; only the separation law is the table's.
+    Case,
+}
+
+/// `[aero.polar]`: a static polar (OpenFAST AirfoilInfo `.dat` or CSV `alpha_deg,cl,cd,cm`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PolarCase {
+    /// The polar file, relative to the case file.
+    pub file: String,
+    /// Separation law of `bl`/`bl-attached`: `table` (default) or `fit`.
+    #[serde(default)]
+    pub separation: Separation,
+    /// Source of the BL constants: `polar` (default) or `case`.
+    #[serde(default)]
+    pub parameters: ParameterSource,
+    /// Reynolds number (millions) at which a multi-table polar is read (linear in `ln Re`
+    /// between tables); default: the first table.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reynolds_millions: Option<f64>,
+    /// Zero-lift angle (deg) with `parameters = "case"` (default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub alpha0_deg: Option<f64>,
+    /// Whether the UnsteadyAero models use the Cm column (OpenFAST `UseCm`; default true).
+    #[serde(default = "yes")]
+    pub use_cm: bool,
+    /// The polar read from `file`.
+    #[serde(skip)]
+    pub data: Option<std::sync::Arc<crate::aero::polar::Polar>>,
+    /// The polar prepared for the models (set by [`crate::Model::new`]).
+    #[serde(skip)]
+    pub prepared: Option<std::sync::Arc<crate::aero::polar_bl::PreparedAirfoil>>,
+}
+
+fn yes() -> bool {
+    true
 }
 
 /// A1: length scale of the dimensionless plunge in the kinematics (`h = L hb`).
@@ -577,6 +652,17 @@ impl Case {
         Self::from_toml_str(DOS_SANTOS_2017_TOML).unwrap_or_else(|e| panic!("embedded case: {e}"))
     }
 
+    /// Read a case file: parse, validate, and read its polar (`[aero.polar] file` relative to
+    /// the case file's folder).
+    pub fn from_toml_file(path: &std::path::Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| Error::invalid("case", format!("cannot read {}: {e}", path.display())))?;
+        let mut case = Self::from_toml_str(&text)?;
+        let base = path.parent().unwrap_or(std::path::Path::new(""));
+        crate::aero::polar_bl::load_polar(&mut case, Some(base))?;
+        Ok(case)
+    }
+
     /// Parse and validate a case from TOML text.
     pub fn from_toml_str(text: &str) -> Result<Self> {
         let case: Case = toml::from_str(text).map_err(|e| Error::Parse(e.to_string()))?;
@@ -640,6 +726,32 @@ impl Case {
         self.aero
             .beddoes_leishman
             .validate("aero.beddoes_leishman")?;
+        if let Some(p) = &self.aero.polar {
+            if p.file.trim().is_empty() {
+                return Err(Error::invalid("aero.polar.file", "must name a polar file"));
+            }
+            if let Some(re) = p.reynolds_millions {
+                check_positive("aero.polar.reynolds_millions", re)?;
+            }
+            if let Some(a) = p.alpha0_deg {
+                check_finite("aero.polar.alpha0_deg", a)?;
+                if a.abs() >= 45.0 {
+                    return Err(Error::invalid(
+                        "aero.polar.alpha0_deg",
+                        "must be within (-45, 45) deg",
+                    ));
+                }
+            }
+        } else if self.aero.model.is_discrete_time() {
+            return Err(Error::invalid(
+                "aero.polar",
+                format!(
+                    "`{}` needs a polar: add [aero.polar] file = \"...\" (an AirfoilInfo file \
+                     with its UA coefficients, or a CSV polar)",
+                    self.aero.model.as_str()
+                ),
+            ));
+        }
         let sim = &self.simulation;
         check_positive("simulation.duration_s", sim.duration_s)?;
         check_positive("simulation.dt_s", sim.dt_s)?;

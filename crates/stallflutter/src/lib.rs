@@ -235,7 +235,8 @@ impl Model {
             PlungeLength::Chord => chord,
         };
         Ok(Self {
-            case: case.clone(),
+            // With its polar read and prepared (issue 12).
+            case: aero::polar_bl::prepared_case(case)?,
             kind: case.aero.model,
             section,
             plunge_length,
@@ -321,7 +322,14 @@ impl Model {
 
     fn time_domain(&self) -> Result<TimeDomain> {
         match self.kind {
+            AeroKind::Bl | AeroKind::BlAttached if self.prepared_airfoil().is_some() => {
+                Ok(TimeDomain::BlPolar)
+            }
             AeroKind::Bl | AeroKind::BlAttached => Ok(TimeDomain::Bl),
+            AeroKind::UaBlGonzalez => self.ua_time_domain(aero::openfast_ua::UaVariant::Gonzalez),
+            AeroKind::UaBlMinnemaPierce => {
+                self.ua_time_domain(aero::openfast_ua::UaVariant::MinnemaPierce)
+            }
             AeroKind::Wagner => Ok(TimeDomain::Wagner),
             AeroKind::QuasiSteady => Ok(TimeDomain::QuasiSteady),
             AeroKind::Theodorsen => Err(Error::invalid(
@@ -377,10 +385,23 @@ impl Model {
         driver::run_pitching(&aero, self.section.chord, motion, opt)
     }
 
+    fn ua_time_domain(&self, v: aero::openfast_ua::UaVariant) -> Result<TimeDomain> {
+        self.check_ua(v)?;
+        Ok(TimeDomain::Ua(v))
+    }
+
     fn aero_at(&self, td: TimeDomain, speed: f64) -> AnyAero {
         let (c, x_ea, l) = (self.section.chord, self.section.x_ea, self.plunge_length);
         match td {
             TimeDomain::Bl => AnyAero::Bl(self.bl_at(speed)),
+            TimeDomain::BlPolar => match self.polar_bl_at(speed) {
+                Some(m) => AnyAero::BlPolar(m),
+                None => AnyAero::Bl(self.bl_at(speed)),
+            },
+            TimeDomain::Ua(v) => match self.ua_at(v, speed) {
+                Some(m) => AnyAero::Ua(m),
+                None => AnyAero::QuasiSteady(QuasiSteady::new(speed, c, x_ea, l)),
+            },
             TimeDomain::Wagner => AnyAero::Wagner(Wagner::new(speed, c, x_ea, l)),
             TimeDomain::QuasiSteady => AnyAero::QuasiSteady(QuasiSteady::new(speed, c, x_ea, l)),
         }
@@ -494,6 +515,7 @@ impl Model {
 
     /// Linear stability at the static equilibrium.
     pub fn stability(&self, speed: f64, preset_deg: f64) -> Result<Stability> {
+        self.require_continuous("the eigenvalue analysis (stability)")?;
         stability::stability(&self.system(speed, preset_deg)?)
     }
 
@@ -516,6 +538,7 @@ impl Model {
 
     /// Flutter speed at preset `preset_deg` (deg) with explicit search settings.
     pub fn flutter_with(&self, preset_deg: f64, opt: &FlutterOptions) -> Result<FlutterReport> {
+        self.require_continuous("the linear flutter search")?;
         self.check_speed(opt.speed_max)?;
         self.check_speed(opt.speed_min)?;
         if !(preset_deg.is_finite() && preset_deg.abs() < 90.0) {
@@ -545,6 +568,8 @@ impl Model {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum TimeDomain {
     Bl,
+    BlPolar,
+    Ua(aero::openfast_ua::UaVariant),
     Wagner,
     QuasiSteady,
 }

@@ -279,6 +279,9 @@ pub struct BeddoesLeishman {
     e1: f64,
     e2: f64,
     x_ea: f64,
+    /// Table-driven separation (issue 12): `f(alpha)` and the moment's `x_cp(f)` from a polar
+    /// instead of the Kirchhoff fit; `None` = the fit (Eq. 15, 20).
+    table: Option<std::sync::Arc<super::polar::TableSeparation>>,
 }
 
 /// Kirchhoff separation point, Eq. 15 (angles in degrees).
@@ -355,7 +358,20 @@ impl BeddoesLeishman {
             mach: m,
             beta2,
             x_ea,
+            table: None,
         }
+    }
+
+    /// The same model with the separation point and the moment law taken from a polar
+    /// ([`super::polar::TableSeparation`]) instead of the Kirchhoff fit.
+    pub fn with_table(mut self, table: std::sync::Arc<super::polar::TableSeparation>) -> Self {
+        self.table = Some(table);
+        self
+    }
+
+    /// Whether the separation law comes from a polar.
+    pub fn has_table(&self) -> bool {
+        self.table.is_some()
     }
 
     /// Mach number of the prepared flow.
@@ -412,6 +428,10 @@ impl BeddoesLeishman {
 
     #[inline]
     fn f_of(&self, alpha_rad: f64, alpha1_deg: f64) -> f64 {
+        // Table-driven separation (issue 12).
+        if let Some(t) = &self.table {
+            return t.f(alpha_rad, alpha1_deg);
+        }
         kirchhoff_f(
             alpha_rad.to_degrees(),
             alpha1_deg,
@@ -559,7 +579,12 @@ impl AeroModel for BeddoesLeishman {
         let (kf, _) = kirchhoff_factor(fa);
         let cn_c = p.cn_alpha * ae;
         let cnf = kf * cn_c;
-        let cmf = (p.k0 + p.k1 * (1.0 - fh) + p.k2 * (PI * fh.powf(p.m)).sin()) * cn_c + p.cm0;
+        // Centre-of-pressure offset: Eq. 20, or the polar's (table-driven separation, issue 12).
+        let xcp = match &self.table {
+            Some(t) => t.xcp(fh, ae >= 0.0),
+            None => p.k0 + p.k1 * (1.0 - fh) + p.k2 * (PI * fh.powf(p.m)).sin(),
+        };
+        let cmf = xcp * cn_c + p.cm0;
         let ctf = p.eta * p.cn_alpha * fa.sqrt() * ae * ae;
         let cnv = x[11];
         let tau = mode.tau_v.clamp(0.0, 2.0 * p.tvl);

@@ -13,6 +13,7 @@
 pub mod beddoes_leishman;
 pub mod openfast_ua;
 pub mod polar;
+pub mod polar_bl;
 pub mod potential;
 pub mod theodorsen;
 
@@ -211,6 +212,10 @@ pub enum AnyAero {
     Wagner(potential::Wagner),
     /// Quasi-steady thin airfoil with apparent mass (`quasi-steady`).
     QuasiSteady(potential::QuasiSteady),
+    /// Beddoes–Leishman on a polar (`bl`/`bl-attached` with `[aero.polar]`).
+    BlPolar(polar_bl::PolarBl),
+    /// OpenFAST UnsteadyAero BL variants (`ua-bl-gonzalez`, `ua-bl-minnema-pierce`).
+    Ua(openfast_ua::UnsteadyAeroModel),
 }
 
 /// Discrete mode of [`AnyAero`].
@@ -218,6 +223,8 @@ pub enum AnyAero {
 pub enum AnyMode {
     /// Mode of the Beddoes–Leishman model.
     Bl(beddoes_leishman::BlMode),
+    /// State of the UnsteadyAero models (all of their state is discrete).
+    Ua(openfast_ua::UaMode),
     /// Models without a discrete state.
     Stateless,
 }
@@ -227,17 +234,23 @@ impl AnyAero {
     pub fn as_bl(&self) -> Option<&beddoes_leishman::BeddoesLeishman> {
         match self {
             AnyAero::Bl(m) => Some(m),
+            AnyAero::BlPolar(m) => Some(&m.inner),
             _ => None,
         }
     }
 }
 
 /// Dispatch a call on the model: `$bl` for Beddoes–Leishman with its mode (`$other` if the mode
-/// does not match), `$st` for the stateless models.
+/// does not match), `$ua` for UnsteadyAero with its mode, `$st` for the stateless models.
 macro_rules! dispatch {
     ($self:ident, $mode:ident, |$m:ident, $md:ident| $bl:expr, |$s:ident| $st:expr, $other:expr) => {
+        dispatch!($self, $mode, |$m, $md| $bl, |$m, $md| $bl, |$s| $st, $other)
+    };
+    ($self:ident, $mode:ident, |$m:ident, $md:ident| $bl:expr, |$u:ident, $ud:ident| $ua:expr, |$s:ident| $st:expr, $other:expr) => {
         match ($self, $mode) {
             (AnyAero::Bl($m), AnyMode::Bl($md)) => $bl,
+            (AnyAero::BlPolar($m), AnyMode::Bl($md)) => $bl,
+            (AnyAero::Ua($u), AnyMode::Ua($ud)) => $ua,
             (AnyAero::Wagner($s), AnyMode::Stateless) => $st,
             (AnyAero::QuasiSteady($s), AnyMode::Stateless) => $st,
             _ => $other,
@@ -250,6 +263,8 @@ macro_rules! each {
     ($self:ident, |$m:ident| $body:expr) => {
         match $self {
             AnyAero::Bl($m) => $body,
+            AnyAero::BlPolar($m) => $body,
+            AnyAero::Ua($m) => $body,
             AnyAero::Wagner($m) => $body,
             AnyAero::QuasiSteady($m) => $body,
         }
@@ -270,6 +285,8 @@ impl AeroModel for AnyAero {
     fn steady(&self, alpha: f64, x: &mut [f64]) -> AnyMode {
         match self {
             AnyAero::Bl(m) => AnyMode::Bl(m.steady(alpha, x)),
+            AnyAero::BlPolar(m) => AnyMode::Bl(m.steady(alpha, x)),
+            AnyAero::Ua(m) => AnyMode::Ua(m.steady(alpha, x)),
             AnyAero::Wagner(m) => {
                 m.steady(alpha, x);
                 AnyMode::Stateless
@@ -286,6 +303,7 @@ impl AeroModel for AnyAero {
             self,
             mode,
             |m, md| AnyMode::Bl(m.advance(md, elapsed)),
+            |_u, _ud| *mode,
             |_s| *mode,
             *mode
         )
@@ -333,6 +351,8 @@ impl AeroModel for AnyAero {
     fn update_mode(&self, x: &[f64], input: &AeroInput, mode: &mut AnyMode, dt: f64) -> bool {
         match (self, mode) {
             (AnyAero::Bl(m), AnyMode::Bl(md)) => m.update_mode(x, input, md, dt),
+            (AnyAero::BlPolar(m), AnyMode::Bl(md)) => m.update_mode(x, input, md, dt),
+            (AnyAero::Ua(m), AnyMode::Ua(md)) => m.update_mode(x, input, md, dt),
             _ => false,
         }
     }

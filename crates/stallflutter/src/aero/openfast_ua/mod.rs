@@ -436,10 +436,36 @@ impl UnsteadyAero {
         sound: f64,
         use_cm: bool,
     ) -> Result<Self> {
-        crate::error::check_positive("structure.chord_m", chord)?;
-        crate::error::check_positive("flow.speed_of_sound_m_s", sound)?;
-        let u = &polar.ua;
-        let src = polar.polar().source.clone();
+        let m = Self::from_parts(polar, variant, chord, sound, use_cm);
+        m.validate()?;
+        Ok(m)
+    }
+
+    /// The model without the checks of [`UnsteadyAero::new`] (see [`UnsteadyAero::validate`]).
+    pub fn from_parts(
+        polar: PolarView,
+        variant: UaVariant,
+        chord: f64,
+        sound: f64,
+        use_cm: bool,
+    ) -> Self {
+        Self {
+            use_cm: use_cm && polar.has_cm(),
+            polar,
+            variant,
+            chord,
+            sound,
+            d34: 0.5,
+        }
+    }
+
+    /// Check chord, speed of sound and the UA coefficients as OpenFAST does (errors name
+    /// `polar`).
+    pub fn validate(&self) -> Result<()> {
+        crate::error::check_positive("structure.chord_m", self.chord)?;
+        crate::error::check_positive("flow.speed_of_sound_m_s", self.sound)?;
+        let u = &self.polar.ua;
+        let src = self.polar.polar().source.clone();
         let fail = |m: &str| {
             Err(Error::invalid(
                 "polar",
@@ -467,14 +493,7 @@ impl UnsteadyAero {
         if u.alpha0.abs() > PI {
             return fail("alpha0 must be within [-180, 180] deg");
         }
-        Ok(Self {
-            use_cm: use_cm && polar.has_cm(),
-            polar,
-            variant,
-            chord,
-            sound,
-            d34: 0.5,
-        })
+        Ok(())
     }
 
     fn gonzalez(&self) -> bool {
