@@ -14,7 +14,9 @@ use std::process::ExitCode;
 mod measured_cmd;
 mod pitching;
 mod plots;
+mod polar_cmd;
 mod reproduce;
+mod ua_driver_cmd;
 
 #[derive(Parser)]
 #[command(
@@ -55,6 +57,11 @@ enum Command {
     /// Prescribed pitching motion (aerodynamic model alone): converged cycle, loops, and the
     /// comparison with a measured frame (NASA TM-84245 CSV).
     Pitching(pitching::PitchingArgs),
+    /// Airfoil polar (OpenFAST AirfoilInfo or CSV): table, Cn, f(alpha) from the table, UA
+    /// coefficients and the classic Beddoes-Leishman fit.
+    Polar(polar_cmd::PolarArgs),
+    /// Run an OpenFAST UnsteadyAero driver file (.dvr) and write its output in OpenFAST's format.
+    UaDriver(ua_driver_cmd::UaDriverArgs),
     /// Case files.
     Case {
         #[command(subcommand)]
@@ -78,7 +85,9 @@ struct Common {
     /// Case file (TOML); omitted = the embedded dos Santos et al. (2017) case.
     case: Option<PathBuf>,
     /// Aerodynamic model: `bl` (12 states), `bl-attached` (8 states, linear), `wagner`
-    /// (thin airfoil, Jones's Wagner function), `quasi-steady`, `theodorsen` (flutter only).
+    /// (thin airfoil, Jones's Wagner function), `quasi-steady`, `theodorsen` (flutter only),
+    /// `ua-bl-gonzalez`, `ua-bl-minnema-pierce` (OpenFAST UnsteadyAero; need [aero.polar];
+    /// time domain only).
     #[arg(long, value_parser = parse_aero)]
     aero: Option<AeroKind>,
     /// Print one JSON object on stdout instead of tables.
@@ -259,6 +268,8 @@ fn run(cli: Cli) -> Result<()> {
         Command::Measured { command } => measured_cmd::measured(command),
         Command::Identify { command } => measured_cmd::identify(command),
         Command::Pitching(a) => pitching::run(a),
+        Command::Polar(a) => polar_cmd::run(a),
+        Command::UaDriver(a) => ua_driver_cmd::run(a),
         Command::Case { command } => match command {
             CaseCommand::Show => {
                 print!("{}", stallflutter::case::DOS_SANTOS_2017_TOML);

@@ -494,7 +494,7 @@ impl UaDriverRun {
     /// current OpenFAST driver (`AB1N001Alpha`, ...); without it, those of `UA2.out`
     /// (no prefix, no quasi-steady channels).
     pub fn to_out_text(&self, node_prefix: bool) -> String {
-        let ncol = if node_prefix {
+        let ncol = if node_prefix || self.channels.len() < N_CHANNELS + 1 {
             self.channels.len()
         } else {
             self.channels.len() - 6
@@ -673,4 +673,179 @@ pub fn compare(run: &UaDriverRun, base: &OutFile) -> Result<Vec<ChannelDifferenc
         }
     }
     Ok(out)
+}
+
+/// Inputs of `SimMod = 1` at any time `t` (s): the driver's formulas with the phase continuous
+/// in time (`n = 1 + t/dt`).
+fn sim1_input_at(d: &DriverFile, t: f64, dt: f64) -> UaInput {
+    let n = 1.0 + t / dt;
+    let spc = d.steps_per_cycle as f64;
+    let phase = (n + d.phase_steps - 1.0) * 2.0 * PI / spc;
+    let alpha_ref = (d.amplitude_deg * phase.sin() + d.mean_deg).to_radians();
+    let omega = (d.amplitude_deg * phase.cos() * 2.0 * PI / spc / dt).to_radians();
+    let u = d.inflow_m_s;
+    let v_ac = [
+        alpha_ref.sin() * u - omega * d.d_34 / 2.0 * d.chord_m,
+        alpha_ref.cos() * u,
+    ];
+    let v34 = [v_ac[0] + omega * 0.5 * d.chord_m, v_ac[1]];
+    UaInput {
+        alpha: v_ac[0].atan2(v_ac[1]),
+        u: (v34[0] * v34[0] + v34[1] * v34[1]).sqrt(),
+        omega,
+        v_ac,
+    }
+}
+
+/// Run the motion of a `SimMod = 1` driver file with a continuous-time aerodynamic model of
+/// this library (e.g. the 12-state `bl` on the same polar), for comparison with the
+/// UnsteadyAero variants: classical RK4 with `substeps` steps per driver step, the model's
+/// discrete mode updated after each; inputs `alpha` (at the aerodynamic centre),
+/// `q = omega c / U` and `alpha'` (central difference) from the driver's kinematics; the model
+/// prepared for `InflowVel`. Channels `Time, Alpha, Vrel, Cn, Cc, Cl, Cd, Cm` (`Cd` with the
+/// polar's `Cd0` added, as UnsteadyAero does; `Cn`, `Cc` recomposed from `Cl`, `Cd`).
+pub fn run_aero_model<A: crate::aero::AeroModel>(
+    aero: &A,
+    d: &DriverFile,
+    cd0: f64,
+    substeps: usize,
+) -> Result<UaDriverRun> {
+    use crate::aero::{AeroInput, Branch, MAX_AERO_STATES};
+    if d.sim_mod != 1 {
+        return Err(Error::invalid(
+            "driver",
+            "the comparison with a continuous model needs SimMod = 1",
+        ));
+    }
+    if !(1..=10_000).contains(&substeps) {
+        return Err(Error::invalid("substeps", "must be in [1, 10000]"));
+    }
+    let n = (d.steps_per_cycle as f64 * d.n_cycles).floor() as usize;
+    let dt = d.n_cycles / d.frequency_hz / n.max(1) as f64;
+    let inp = |t: f64| -> AeroInput {
+        let u = sim1_input_at(d, t, dt);
+        let e = 1e-6 * dt;
+        let ad =
+            (sim1_input_at(d, t + e, dt).alpha - sim1_input_at(d, t - e, dt).alpha) / (2.0 * e);
+        AeroInput {
+            alpha: u.alpha,
+            q: u.omega * d.chord_m / aero.speed(),
+            alpha_dot: ad,
+        }
+    };
+    let ns = aero.n_states();
+    let mut x = [0.0; MAX_AERO_STATES];
+    let mut mode = aero.steady(inp(0.0).alpha, &mut x);
+    aero.update_mode(&x, &inp(0.0), &mut mode, 0.0);
+    let h = dt / substeps as f64;
+    // Settle at the first row's motion (angle and pitch rate held, 200 chord passages), so the
+    // pitch-rate lags start in equilibrium as UnsteadyAero's first pass assumes.
+    let hold = {
+        let i0 = inp(0.0);
+        AeroInput {
+            alpha_dot: 0.0,
+            ..i0
+        }
+    };
+    let n_hold = ((400.0 * d.chord_m / d.inflow_m_s) / h).ceil().min(2e6) as usize;
+    for _ in 0..n_hold {
+        let f = |x: &[f64; MAX_AERO_STATES], mode: &A::Mode| {
+            let mut dx = [0.0; MAX_AERO_STATES];
+            aero.derivatives(x, &hold, mode, Branch::AsWritten, &mut dx);
+            dx
+        };
+        let k1 = f(&x, &mode);
+        let mut y = x;
+        (0..ns).for_each(|i| y[i] = x[i] + 0.5 * h * k1[i]);
+        let k2 = f(&y, &mode);
+        (0..ns).for_each(|i| y[i] = x[i] + 0.5 * h * k2[i]);
+        let k3 = f(&y, &mode);
+        (0..ns).for_each(|i| y[i] = x[i] + h * k3[i]);
+        let k4 = f(&y, &mode);
+        (0..ns).for_each(|i| x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]));
+    }
+    let rhs = |x: &[f64; MAX_AERO_STATES], t: f64, mode: &A::Mode| -> [f64; MAX_AERO_STATES] {
+        let mut dx = [0.0; MAX_AERO_STATES];
+        aero.derivatives(x, &inp(t), mode, Branch::AsWritten, &mut dx);
+        dx
+    };
+    let mut rows = Vec::with_capacity(n);
+    let mut t = 0.0;
+    for k in 0..n {
+        let tk = k as f64 * dt;
+        if k > 0 {
+            for _ in 0..substeps {
+                let k1 = rhs(&x, t, &mode);
+                let mut y = x;
+                (0..ns).for_each(|i| y[i] = x[i] + 0.5 * h * k1[i]);
+                let k2 = rhs(&y, t + 0.5 * h, &mode);
+                (0..ns).for_each(|i| y[i] = x[i] + 0.5 * h * k2[i]);
+                let k3 = rhs(&y, t + 0.5 * h, &mode);
+                (0..ns).for_each(|i| y[i] = x[i] + h * k3[i]);
+                let k4 = rhs(&y, t + h, &mode);
+                (0..ns).for_each(|i| x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]));
+                t += h;
+                aero.update_mode(&x, &inp(t), &mut mode, h);
+            }
+            t = tk;
+        }
+        let i = inp(tk);
+        let u = sim1_input_at(d, tk, dt);
+        let l = aero.loads(&x, i.alpha, i.q, &mode, Branch::AsWritten);
+        let (sa, ca) = i.alpha.sin_cos();
+        let cl = l.cl;
+        let cd = l.cn * sa - l.ct * ca + cd0;
+        let row = vec![
+            tk,
+            i.alpha.to_degrees(),
+            u.u,
+            cl * ca + cd * sa,
+            cl * sa - cd * ca,
+            cl,
+            cd,
+            l.cm,
+        ];
+        if row.iter().any(|v| !v.is_finite()) {
+            return Err(Error::Numerical(format!("non-finite loads at t = {tk} s")));
+        }
+        rows.push(row);
+    }
+    let names = ["Time", "Alpha", "Vrel", "Cn", "Cc", "Cl", "Cd", "Cm"];
+    let units = ["(s)", "(deg)", "(m/s)", "(-)", "(-)", "(-)", "(-)", "(-)"];
+    Ok(UaDriverRun {
+        driver: d.clone(),
+        dt_s: dt,
+        channels: names.iter().map(|s| s.to_string()).collect(),
+        units: units.iter().map(|s| s.to_string()).collect(),
+        rows,
+    })
+}
+
+/// The 12-state `bl` model of this library on the driver's polar (`parameters = "polar"`,
+/// separation `separation`), run on the driver's motion with [`run_aero_model`]: the
+/// comparison of the paper's model with UnsteadyAero on the same airfoil.
+pub fn run_classic(d: &DriverFile, separation: crate::case::Separation) -> Result<UaDriverRun> {
+    let mut case = crate::Case::dos_santos_2017();
+    case.structure.chord_m = d.chord_m;
+    case.structure.elastic_axis = 0.25;
+    case.flow.speed_of_sound_m_s = d.speed_of_sound_m_s;
+    case.aero.model = crate::AeroKind::Bl;
+    case.aero.polar = Some(crate::case::PolarCase {
+        file: d.airfoil.display().to_string(),
+        separation,
+        parameters: crate::case::ParameterSource::Polar,
+        reynolds_millions: None,
+        alpha0_deg: None,
+        use_cm: d.use_cm,
+        data: None,
+        prepared: None,
+    });
+    case.validate()?;
+    let model = crate::Model::new(&case)?;
+    let cd0 = model
+        .prepared_airfoil()
+        .map(|a| a.view.ua.cd0)
+        .unwrap_or(0.0);
+    let aero = model.aero(d.inflow_m_s)?;
+    run_aero_model(&aero, d, cd0, 50)
 }

@@ -22,8 +22,11 @@
 //! The paper's model is written for a symmetric airfoil. For `alpha0 != 0` the model
 //! ([`PolarBl`]) runs on `alpha - alpha0`: its circulatory loads are then those of
 //! `Cn_alpha (alpha_E - alpha0)`, the non-circulatory ones are unchanged (they depend on rates
-//! only), the sign test of the vortex phase reads `(alpha - alpha0) alpha'`, and the lift is
-//! projected with the true angle, `Cl = Cn cos(alpha) + Ct sin(alpha)`.
+//! only), the sign test of the vortex phase reads `(alpha - alpha0) alpha'`, the chord force is
+//! `eta Cn_alpha sqrt(f) (alpha_E - alpha0) alpha_E` (the first-order form of
+//! `Cn_c tan(alpha_E) sqrt(f) eta`; the paper's `eta Cn_alpha sqrt(f) alpha_E^2` for
+//! `alpha0 = 0`), and the lift is projected with the true angle,
+//! `Cl = Cn cos(alpha) + Ct sin(alpha)`.
 
 use super::beddoes_leishman::{BeddoesLeishman, BlMode, BlParams};
 use super::polar::{fit_classic, ClassicFit, Polar, PolarView, TableSeparation};
@@ -178,17 +181,23 @@ impl AeroModel for PolarBl {
     #[inline]
     fn loads(&self, x: &[f64], alpha: f64, q: f64, mode: &BlMode, branch: Branch) -> AeroLoads {
         let mut l = self.inner.loads(x, alpha - self.alpha0, q, mode, branch);
+        if self.inner.n_states() == 8 {
+            l.cl = l.cn;
+            return l;
+        }
+        // Chord force of a cambered airfoil: eta Cn_alpha sqrt(f) (alpha_E - alpha0) tan(alpha_E)
+        // to first order in alpha_E (the paper's eta Cn_alpha sqrt(f) alpha_E^2 for alpha0 = 0).
+        let p = self.inner.params();
+        let ae = self.inner.alpha_e(x);
+        let fa = x[9].clamp(0.0, 1.0);
+        l.ct = p.eta * p.cn_alpha * fa.sqrt() * ae * (ae + self.alpha0);
         let (sa, ca) = alpha.sin_cos();
         let sign = if self.inner.options().lift_ct_plus {
             1.0
         } else {
             -1.0
         };
-        l.cl = if self.inner.n_states() == 8 {
-            l.cn
-        } else {
-            l.cn * ca + sign * l.ct * sa
-        };
+        l.cl = l.cn * ca + sign * l.ct * sa;
         l
     }
 
