@@ -69,24 +69,22 @@ fn panels(r: &PolarReport) -> Vec<Panel> {
             ],
         },
         Panel {
-            title: "Separation point f".into(),
+            title: format!(
+                "Separation point f (fit: alpha1 {:.2}, S1 {:.2}, S2 {:.2} deg)",
+                fit.alpha1_deg, fit.s1_deg, fit.s2_deg
+            ),
             xlabel: "alpha (deg)".into(),
             ylabel: "f".into(),
             series: vec![
                 s(
-                    "inverted from the table",
+                    "table",
                     &|p| p.f_table,
                     Line::None,
                     Mark::Circle,
                     0,
                 ),
                 Series::new(
-                    format!(
-                        "Kirchhoff fit (alpha1 {:.2}, S1 {:.2}, S2 {:.2} deg)",
-                        fit.alpha1_deg - 0.0,
-                        fit.s1_deg,
-                        fit.s2_deg
-                    ),
+                    "Kirchhoff fit",
                     fit_curve,
                     Line::Solid,
                     Mark::None,
@@ -98,13 +96,13 @@ fn panels(r: &PolarReport) -> Vec<Panel> {
             title: "Drag".into(),
             xlabel: "alpha (deg)".into(),
             ylabel: "Cd".into(),
-            series: vec![s("Cd", &|p| p.cd, Line::Solid, Mark::Circle, 0)],
+            series: vec![s("", &|p| p.cd, Line::Solid, Mark::Circle, 0)],
         },
         Panel {
             title: "Moment about the quarter chord".into(),
             xlabel: "alpha (deg)".into(),
             ylabel: "Cm".into(),
-            series: vec![s("Cm", &|p| p.cm, Line::Solid, Mark::Circle, 0)],
+            series: vec![s("", &|p| p.cm, Line::Solid, Mark::Circle, 0)],
         },
         Panel {
             title: "Full table".into(),
