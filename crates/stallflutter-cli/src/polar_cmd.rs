@@ -90,6 +90,8 @@ fn panels(r: &PolarReport) -> Vec<Panel> {
                     Mark::None,
                     2,
                 ),
+                // Head room for the legend (draws nothing).
+                Series::new("", vec![(a0 - 25.0, 1.3)], Line::None, Mark::None, 0),
             ],
         },
         Panel {
