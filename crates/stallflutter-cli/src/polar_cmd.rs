@@ -76,20 +76,8 @@ fn panels(r: &PolarReport) -> Vec<Panel> {
             xlabel: "alpha (deg)".into(),
             ylabel: "f".into(),
             series: vec![
-                s(
-                    "table",
-                    &|p| p.f_table,
-                    Line::None,
-                    Mark::Circle,
-                    0,
-                ),
-                Series::new(
-                    "Kirchhoff fit",
-                    fit_curve,
-                    Line::Solid,
-                    Mark::None,
-                    2,
-                ),
+                s("table", &|p| p.f_table, Line::None, Mark::Circle, 0),
+                Series::new("Kirchhoff fit", fit_curve, Line::Solid, Mark::None, 2),
                 // Head room for the legend (draws nothing).
                 Series::new("", vec![(a0 - 25.0, 1.3)], Line::None, Mark::None, 0),
             ],

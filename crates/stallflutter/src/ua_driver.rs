@@ -279,7 +279,7 @@ impl DriverFile {
                     "InflowVel must be > 0 and below Mach 0.7",
                 ));
             }
-            if !(f.n_cycles > 0.0) {
+            if f.n_cycles <= 0.0 {
                 return Err(dvr_err(source, line_of("NCycles"), "NCycles must be > 0"));
             }
             if !(spc >= 2.0 && spc.fract() == 0.0) {
@@ -290,7 +290,7 @@ impl DriverFile {
                 ));
             }
             f.steps_per_cycle = spc as usize;
-            if !(f.frequency_hz > 0.0) {
+            if f.frequency_hz <= 0.0 {
                 return Err(dvr_err(
                     source,
                     line_of("Frequency"),

@@ -219,6 +219,9 @@ pub enum AnyAero {
 }
 
 /// Discrete mode of [`AnyAero`].
+// The UnsteadyAero state (~0.4 kB) is all discrete and must be `Copy` like the other modes;
+// copying it twice per step costs a few percent of a BL step at most.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum AnyMode {
     /// Mode of the Beddoes–Leishman model.

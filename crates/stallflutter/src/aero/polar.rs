@@ -1841,7 +1841,7 @@ mod tests {
         (-36..=36)
             .map(|i| {
                 let a = 5.0 * i as f64;
-                let r = (a as f64).to_radians();
+                let r = a.to_radians();
                 (a, (2.0 * r).sin(), 0.01 + (r.sin()).powi(2), 0.0)
             })
             .collect()

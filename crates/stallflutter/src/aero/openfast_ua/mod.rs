@@ -1038,7 +1038,7 @@ impl AeroModel for UnsteadyAeroModel {
     fn stiff_diagonal(&self, _mode: &UaMode, _l: &mut [f64]) {}
 
     fn update_mode(&self, _x: &[f64], input: &AeroInput, mode: &mut UaMode, dt: f64) -> bool {
-        if !(dt > 0.0) {
+        if dt.is_nan() || dt <= 0.0 {
             return false;
         }
         let u = self.input(input);
