@@ -100,8 +100,11 @@ impl PyCase {
             }
             _ => os_error(py, &e, &shown),
         })?;
-        let case =
+        let mut case =
             Case::from_toml_str(&text).map_err(|e| case_err_prefixed(py, e, Some(&shown)))?;
+        // [aero.polar] file is relative to the case file.
+        stallflutter::aero::polar_bl::load_polar(&mut case, path.parent())
+            .map_err(|e| case_err_prefixed(py, e, Some(&shown)))?;
         Ok(Self { inner: case })
     }
 

@@ -24,8 +24,11 @@ SWEEP_FIELDS: Final[list[str]]
 `bifurcation.csv` (the first nine are a `sweep` point's keys), then `pitch_pp_deg` and
 `plunge_pp_mm`."""
 
-_AeroModel = Literal["bl", "bl-attached", "wagner", "quasi-steady", "theodorsen"]
-"""Every aerodynamic model: `Case.flutter` accepts all of them."""
+_AeroModel = Literal[
+    "bl", "bl-attached", "wagner", "quasi-steady", "theodorsen", "ua-bl-gonzalez", "ua-bl-minnema-pierce"
+]
+"""Every aerodynamic model: `Case.flutter` accepts all but the `ua-*` ones (OpenFAST
+UnsteadyAero, discrete in time, need `[aero.polar]`; `simulate`, `sweep`, `pitching` only)."""
 _TimeDomainAero = Literal["bl", "bl-attached", "wagner", "quasi-steady"]
 """The time-domain models: `simulate`, `stability`, `sweep`, `pitching` (`"theodorsen"` is
 frequency-domain, for the flutter search only, and raises `ArgumentError` there)."""

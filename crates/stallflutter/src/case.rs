@@ -655,8 +655,12 @@ impl Case {
     /// Read a case file: parse, validate, and read its polar (`[aero.polar] file` relative to
     /// the case file's folder).
     pub fn from_toml_file(path: &std::path::Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| Error::invalid("case", format!("cannot read {}: {e}", path.display())))?;
+        let text = std::fs::read_to_string(path).map_err(|e| {
+            Error::invalid(
+                "case",
+                format!("cannot read case file {}: {e}", path.display()),
+            )
+        })?;
         let mut case = Self::from_toml_str(&text)?;
         let base = path.parent().unwrap_or(std::path::Path::new(""));
         crate::aero::polar_bl::load_polar(&mut case, Some(base))?;
