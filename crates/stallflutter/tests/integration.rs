@@ -185,7 +185,7 @@ fn flow_map_is_the_simulation_and_composes() {
     }
     let phase = |md: AnyMode| match md {
         AnyMode::Bl(b) => b.phase,
-        AnyMode::Stateless => FlowPhase::Attached,
+        _ => FlowPhase::Attached,
     };
     assert_eq!(phase(m2), phase(mode));
 }

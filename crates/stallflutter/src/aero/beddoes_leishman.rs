@@ -306,6 +306,9 @@ pub struct BeddoesLeishman {
     x_ea: f64,
     /// `m` of `sin(pi f^m)` when it is a small positive integer (powered by multiplication).
     m_int: Option<u32>,
+    /// Table-driven separation (issue 12): `f(alpha)` and the moment's `x_cp(f)` from a polar
+    /// instead of the Kirchhoff fit; `None` = the fit (Eq. 15, 20).
+    table: Option<std::sync::Arc<super::polar::TableSeparation>>,
 }
 
 /// Terms shared by the loads and the state derivatives at one instant.
@@ -397,7 +400,20 @@ impl BeddoesLeishman {
             beta2,
             x_ea,
             m_int: (p.m.fract() == 0.0 && (1.0..=16.0).contains(&p.m)).then_some(p.m as u32),
+            table: None,
         }
+    }
+
+    /// The same model with the separation point and the moment law taken from a polar
+    /// ([`super::polar::TableSeparation`]) instead of the Kirchhoff fit.
+    pub fn with_table(mut self, table: std::sync::Arc<super::polar::TableSeparation>) -> Self {
+        self.table = Some(table);
+        self
+    }
+
+    /// Whether the separation law comes from a polar.
+    pub fn has_table(&self) -> bool {
+        self.table.is_some()
     }
 
     /// Mach number of the prepared flow.
@@ -454,6 +470,10 @@ impl BeddoesLeishman {
 
     #[inline]
     fn f_of(&self, alpha_rad: f64, alpha1_deg: f64) -> f64 {
+        // Table-driven separation (issue 12).
+        if let Some(t) = &self.table {
+            return t.f(alpha_rad, alpha1_deg);
+        }
         kirchhoff_f(
             alpha_rad.to_degrees(),
             alpha1_deg,
@@ -635,7 +655,12 @@ impl BeddoesLeishman {
         let fh = self.fhat(fa, fb, branch);
         let cn_c = p.cn_alpha * ae;
         let cnf = t.kf * cn_c;
-        let cmf = (p.k0 + p.k1 * (1.0 - fh) + p.k2 * (PI * self.pow_m(fh)).sin()) * cn_c + p.cm0;
+        // Centre-of-pressure offset: Eq. 20, or the polar's (table-driven separation, issue 12).
+        let xcp = match &self.table {
+            Some(tab) => tab.xcp(fh, ae >= 0.0),
+            None => p.k0 + p.k1 * (1.0 - fh) + p.k2 * (PI * self.pow_m(fh)).sin(),
+        };
+        let cmf = xcp * cn_c + p.cm0;
         let ctf = p.eta * p.cn_alpha * fa.sqrt() * ae * ae;
         let cnv = x[X_CNV];
         let cmv = mode.cmv_factor * cnv;
