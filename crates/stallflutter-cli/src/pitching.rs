@@ -38,8 +38,9 @@ pub struct PitchingArgs {
     /// Pitch axis, fraction of chord from the leading edge.
     #[arg(long, default_value_t = 0.25, allow_negative_numbers = true)]
     axis: f64,
-    /// Steps per cycle; default: automatic (half the model's shortest lag per step, at most
-    /// 0.5 deg of incidence per step, at least 360; docs/model.md §10).
+    /// Steps per cycle; default: automatic (0.7 of the model's shortest lag per step, at most
+    /// 0.7 deg of incidence per step, at least 64; 360 output samples or more; docs/model.md
+    /// §10).
     #[arg(long)]
     steps_per_cycle: Option<usize>,
     /// Largest number of cycles before giving up on convergence.

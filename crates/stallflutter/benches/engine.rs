@@ -1,20 +1,42 @@
-//! Benchmarks of the hot paths: one converged 20 s simulation of the default case at 15.5 m/s
-//! (target <= 20 ms), one flutter-speed search at zero preset (target <= 5 ms), and the
-//! right-hand side and Jacobian they are built from, and a small parallel bifurcation sweep.
+//! Benchmarks of the hot paths (targets of issue 13, figures in `docs/performance.md`):
+//!
+//! * one converged 20 s simulation of the default case at 15.5 m/s, summary only (what sweeps
+//!   and `simulate --json` do; target <= 5 ms), with the 1 ms series stored, and `bl-attached`;
+//! * one flutter-speed search at zero preset (target <= 0.5 ms) and at 5 deg;
+//! * a bifurcation sweep of 15 runs (5 airspeeds x 3 branches, rayon on the machine's cores)
+//!   and the 735-run sweep of `stallflutter reproduce` (49 airspeeds x 5 presets x 3
+//!   branches, the bulk of the reproduction);
+//! * the pitching driver: one cycle, a converged run and 20 s of prescribed pitching at
+//!   k = 0.1 (target <= 10 ms);
+//! * the right-hand side and the Jacobian they are built from.
+//!
+//! `cargo bench -p stallflutter --bench engine`
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use stallflutter::aero::Branch;
+use stallflutter::driver::{DriverOptions, PitchingMotion, RunLength};
 use stallflutter::stability::{equilibrium, jacobian};
-use stallflutter::sweep::{sweep, BranchKind, SweepOptions};
+use stallflutter::sweep::{speed_range, sweep, BranchKind, SweepOptions};
 use stallflutter::system::MAX_STATES;
 use stallflutter::{AeroKind, Case, Model};
 
+const NACA0012_M03: &str = include_str!("../../../cases/naca0012-m03.toml");
+
 fn benches(c: &mut Criterion) {
     let model = Model::new(&Case::dos_santos_2017()).expect("embedded case");
-    let opt = model.sim_options();
+    let mut opt = model.sim_options();
+    opt.store_series = false;
     c.bench_function("simulate_20s_15.5ms_bl", |b| {
         b.iter(|| {
             model
                 .simulate(black_box(15.5), 0.0, &opt)
+                .expect("simulate")
+        })
+    });
+    let stored = model.sim_options();
+    c.bench_function("simulate_20s_15.5ms_bl_series", |b| {
+        b.iter(|| {
+            model
+                .simulate(black_box(15.5), 0.0, &stored)
                 .expect("simulate")
         })
     });
@@ -32,20 +54,64 @@ fn benches(c: &mut Criterion) {
     c.bench_function("flutter_search_preset5_bl", |b| {
         b.iter(|| model.flutter(black_box(5.0)).expect("flutter"))
     });
-    // A small bifurcation sweep: 5 airspeeds x 1 preset x 3 branches = 15 runs of 20 s, in
-    // parallel on the machine's cores.
+
+    // Prescribed pitching, NACA 0012 at M = 0.3, frame 10022 conditions (deep stall).
+    let naca = Model::new(&Case::from_toml_str(NACA0012_M03).expect("case")).expect("model");
+    let motion = PitchingMotion {
+        mean_deg: 12.0,
+        amplitude_deg: 9.9,
+        reduced_frequency: 0.098,
+        axis: 0.25,
+    };
+    let one = DriverOptions {
+        run: RunLength::Cycles { cycles: 1 },
+        ..DriverOptions::default()
+    };
+    c.bench_function("pitching_one_cycle_k0.1", |b| {
+        b.iter(|| naca.pitching(black_box(0.301), &motion, &one).expect("pitching"))
+    });
+    c.bench_function("pitching_converged_k0.1", |b| {
+        b.iter(|| {
+            naca.pitching(black_box(0.301), &motion, &DriverOptions::default())
+                .expect("pitching")
+        })
+    });
+    let k01 = PitchingMotion {
+        reduced_frequency: 0.1,
+        ..motion
+    };
+    let twenty = DriverOptions {
+        run: RunLength::Duration { seconds: 20.0 },
+        ..DriverOptions::default()
+    };
+    c.bench_function("pitching_20s_k0.1", |b| {
+        b.iter(|| naca.pitching(black_box(0.3), &k01, &twenty).expect("pitching"))
+    });
+
+    let mut group = c.benchmark_group("sweep");
+    group.sample_size(10);
+    // A small bifurcation sweep: 5 airspeeds x 1 preset x 3 branches = 15 runs of 20 s.
     let sw = SweepOptions {
         speeds: vec![12.0, 13.0, 14.0, 15.0, 16.0],
         presets: vec![11.5],
         branches: vec![BranchKind::Up, BranchKind::Down, BranchKind::Fresh],
         sim: model.sim_options(),
     };
-    let mut group = c.benchmark_group("sweep");
-    group.sample_size(10);
     group.bench_function("sweep_15_runs_11.5deg", |b| {
         b.iter(|| sweep(&model, black_box(&sw), &|| {}).expect("sweep"))
     });
+    // The bifurcation diagrams of `stallflutter reproduce` (735 runs).
+    let paper = SweepOptions {
+        speeds: speed_range(8.0, 20.0, 0.25),
+        presets: vec![0.0, 11.5, 12.5, 17.5, 19.5],
+        branches: vec![BranchKind::Up, BranchKind::Down, BranchKind::Fresh],
+        sim: model.sim_options(),
+    };
+    group.bench_function("reproduce_sweep_735_runs", |b| {
+        b.iter(|| sweep(&model, black_box(&paper), &|| {}).expect("sweep"))
+    });
     group.finish();
+
     let sys = model.system(15.5, 0.0).expect("system");
     let (y, mode) = sys.initial_state(0.0, 0.02, 0.0, 0.0);
     c.bench_function("rhs_bl", |b| {

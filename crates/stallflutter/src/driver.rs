@@ -50,13 +50,13 @@
 //! phase, one per step) come from the dense output.
 //!
 //! **Step policy** ([`DriverOptions::steps_for`]): steps per cycle
-//! `N = max(64, T / (0.5 tau_min), 2 pi theta_1 / 0.5 deg)` — the step resolves half the
+//! `N = max(64, T / (0.7 tau_min), 2 pi theta_1 / 0.7 deg)` — the step is at most 0.7 of the
 //! model's shortest non-stiff time constant (`tau_min` = 1 semichord of travel for the
-//! default Beddoes–Leishman set) and moves the incidence by at most 0.5 deg. The output has
+//! default Beddoes–Leishman set) and moves the incidence by at most 0.7 deg. The output has
 //! `max(N, 360)` samples per cycle (at most 1 deg of phase apart). Accuracy rule (tested;
 //! measured in `docs/model.md` §10): the converged cycle's Cl and Cm are within 1e-3 of those
-//! at a 10 times finer step at every common phase (measured at most 1.5e-4 over the six NASA
-//! TM-84245 conditions and five harder motions).
+//! at a 10 times finer step at every phase of the output (measured at most 4.0e-4 over the six
+//! NASA TM-84245 conditions and five harder motions).
 //!
 //! The run starts from the model's steady state at the minimum incidence and, by default,
 //! stops when two consecutive cycles agree; [`RunLength`] runs a fixed number of cycles or a
@@ -125,7 +125,8 @@ pub enum RunLength {
     /// Until the last two cycles agree within [`DriverOptions::tolerance`] (at least
     /// [`DriverOptions::min_cycles`], at most [`DriverOptions::max_cycles`] cycles).
     Converged,
-    /// Exactly this many cycles (>= 2, <= 10000).
+    /// Exactly this many cycles (1 to 10000; with one cycle there is nothing to compare it
+    /// with, and the cycle counts as not converged).
     Cycles {
         /// Number of cycles.
         cycles: usize,
@@ -149,10 +150,10 @@ pub struct DriverOptions {
     pub samples_per_cycle: Option<usize>,
     /// Automatic step: the step is at most this fraction of the model's shortest resolved time
     /// constant ([`AeroModel::resolved_time_scale`]; 1 semichord of travel for the default
-    /// Beddoes–Leishman set). Default 0.5, from the accuracy rule of `docs/model.md` §10.
+    /// Beddoes–Leishman set). Default 0.7, from the accuracy rule of `docs/model.md` §10.
     pub step_fraction: f64,
     /// Automatic step: the incidence changes by at most this much per step (deg), i.e. at least
-    /// `2 pi amplitude / max_alpha_step` steps per cycle. Default 0.5 deg.
+    /// `2 pi amplitude / max_alpha_step` steps per cycle. Default 0.7 deg.
     pub max_alpha_step_deg: f64,
     /// Automatic step: at least this many steps per cycle (default 64).
     pub min_steps_per_cycle: usize,
@@ -172,8 +173,8 @@ impl Default for DriverOptions {
         Self {
             steps_per_cycle: None,
             samples_per_cycle: None,
-            step_fraction: 0.5,
-            max_alpha_step_deg: 0.5,
+            step_fraction: 0.7,
+            max_alpha_step_deg: 0.7,
             min_steps_per_cycle: 64,
             min_cycles: 3,
             max_cycles: 60,
@@ -250,10 +251,10 @@ impl DriverOptions {
         match self.run {
             RunLength::Converged => {}
             RunLength::Cycles { cycles } => {
-                if !(2..=10_000).contains(&cycles) {
+                if !(1..=10_000).contains(&cycles) {
                     return Err(Error::invalid(
                         "driver.run.cycles",
-                        format!("must be in [2, 10000], got {cycles}"),
+                        format!("must be in [1, 10000], got {cycles}"),
                     ));
                 }
             }
@@ -682,9 +683,9 @@ pub fn run_pitching<A: AeroModel>(
                         break;
                     }
                     let s = if (t - seg.t1).abs() <= eps {
-                        sample(seg.end_state, &seg.end_mode, next, t)
+                        sample(seg.end_state, seg.end_mode, next, t)
                     } else {
-                        let m = aero.advance(&seg.mode, t - seg.t0);
+                        let m = aero.advance(seg.mode, t - seg.t0);
                         sample(&seg.state_at(t), &m, next, t)
                     };
                     cur.push(s);

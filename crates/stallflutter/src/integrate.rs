@@ -392,13 +392,13 @@ pub struct Segment<'a, M, E, const N: usize> {
     /// End of the interval (s): the end of the step or a located guard crossing.
     pub t1: f64,
     /// Mode during the interval (as set at `t0`; advance it with [`Hybrid::advance_mode`]).
-    pub mode: M,
+    pub mode: &'a M,
     /// State at `t1`.
     pub end_state: &'a [f64; N],
     /// Evaluation at `t1` in [`Segment::end_mode`].
     pub end_eval: &'a E,
     /// Mode from `t1` on.
-    pub end_mode: M,
+    pub end_mode: &'a M,
     /// Whether the mode changed at `t1`.
     pub mode_changed: bool,
     /// Whether `t1` is a located guard crossing.
@@ -656,8 +656,15 @@ impl<S: Hybrid<N>, const N: usize> ExpStepper<S, N> {
         if self.slaved {
             let mut sd = [0.0; N];
             let ev = self.sys.evaluate(t, x, from_z, mode, y, s, f, &mut sd);
-            for i in 0..N {
-                n[i] = f[i] - sd[i] - self.l[i] * (y[i] - s[i]);
+            if from_z {
+                // x holds z = y - s.
+                for i in 0..N {
+                    n[i] = f[i] - sd[i] - self.l[i] * x[i];
+                }
+            } else {
+                for i in 0..N {
+                    n[i] = f[i] - sd[i] - self.l[i] * (y[i] - s[i]);
+                }
             }
             ev
         } else {
@@ -737,19 +744,16 @@ impl<S: Hybrid<N>, const N: usize> ExpStepper<S, N> {
                 Some((theta, p)) => (t0 + theta * len, theta * len, p),
                 None => (t0 + len, len, &att),
             };
-            let mut new_mode = mode;
             let changed = self
                 .sys
-                .update_mode(t1, &end.y, &end.ev, &mut new_mode, elapsed);
+                .update_mode(t1, &end.y, &end.ev, &mut self.mode, elapsed);
             let next = if changed {
-                self.mode = new_mode;
                 self.set_mode();
                 self.stats.rhs_evaluations += 1;
-                let mut p = self.eval_y(t1, &end.y, &new_mode);
-                self.ng = self.sys.guards(t1, &end.y, &p.ev, &new_mode, &mut p.g);
+                let mut p = self.eval_y(t1, &end.y, &self.mode);
+                self.ng = self.sys.guards(t1, &end.y, &p.ev, &self.mode, &mut p.g);
                 p
             } else {
-                self.mode = new_mode;
                 self.ng = ng;
                 *end
             };
@@ -757,10 +761,10 @@ impl<S: Hybrid<N>, const N: usize> ExpStepper<S, N> {
             on_segment(&Segment {
                 t0,
                 t1,
-                mode,
+                mode: &mode,
                 end_state: &next.y,
                 end_eval: &next.ev,
-                end_mode: new_mode,
+                end_mode: &self.mode,
                 mode_changed: changed,
                 event: located.is_some(),
                 len,
@@ -779,7 +783,7 @@ impl<S: Hybrid<N>, const N: usize> ExpStepper<S, N> {
     fn point(&mut self, seg: &Segment<'_, S::Mode, S::Eval, N>, theta: f64) -> Point<S::Eval, N> {
         let t = seg.t0 + theta * seg.len;
         let y = seg.state_at(t);
-        let m = self.sys.advance_mode(&seg.mode, theta * seg.len);
+        let m = self.sys.advance_mode(seg.mode, theta * seg.len);
         let mut p = self.eval_y(t, &y, &m);
         self.stats.rhs_evaluations += 1;
         self.sys.guards(t, &y, &p.ev, &m, &mut p.g);
@@ -796,7 +800,7 @@ impl<S: Hybrid<N>, const N: usize> ExpStepper<S, N> {
     ) -> f64 {
         let t = seg.t0 + theta * seg.len;
         let y = seg.state_at(t);
-        let m = self.sys.advance_mode(&seg.mode, theta * seg.len);
+        let m = self.sys.advance_mode(seg.mode, theta * seg.len);
         let mut g = [0.0; MAX_SYSTEM_GUARDS];
         self.sys.guards(t, &y, &self.cur.ev, &m, &mut g);
         g[i]
@@ -816,10 +820,10 @@ impl<S: Hybrid<N>, const N: usize> ExpStepper<S, N> {
         let seg = &Segment {
             t0,
             t1: t0 + len,
-            mode: *mode,
+            mode,
             end_state: &end.y,
             end_eval: &end.ev,
-            end_mode: *mode,
+            end_mode: mode,
             mode_changed: false,
             event: false,
             len,
@@ -840,7 +844,7 @@ impl<S: Hybrid<N>, const N: usize> ExpStepper<S, N> {
                 break;
             };
             let new_side = side(p_hi.g[i]);
-            let cheap = !self.sys.guard_needs_eval(&seg.mode, i);
+            let cheap = !self.sys.guard_needs_eval(seg.mode, i);
             let (mut a, mut fa) = (0.0, g0[i]);
             let (mut b, mut fb) = (hi, p_hi.g[i]);
             let mut p_b = p_hi;
@@ -1223,10 +1227,10 @@ impl<A: AeroModel> Recorder<'_, A> {
                 break;
             }
             if (t - seg.t1).abs() <= eps {
-                self.sample(j, t, seg.end_state, &seg.end_mode, Some(seg.end_eval));
+                self.sample(j, t, seg.end_state, seg.end_mode, Some(seg.end_eval));
             } else if self.series.is_some() {
                 let y = seg.state_at(t);
-                let m = self.sys.aero.advance(&seg.mode, t - seg.t0);
+                let m = self.sys.aero.advance(seg.mode, t - seg.t0);
                 self.sample(j, t, &y, &m, None);
             } else {
                 // Summary only: plunge and pitch.
@@ -1242,10 +1246,10 @@ impl<A: AeroModel> Recorder<'_, A> {
             self.next += 1;
         }
         if seg.mode_changed {
-            let before = self.sys.diagnostics(seg.end_state, &seg.mode, &seg.end_eval.input);
+            let before = self.sys.diagnostics(seg.end_state, seg.mode, &seg.end_eval.input);
             let after = self
                 .sys
-                .diagnostics(seg.end_state, &seg.end_mode, &seg.end_eval.input);
+                .diagnostics(seg.end_state, seg.end_mode, &seg.end_eval.input);
             if before.phase != after.phase
                 && matches!(
                     after.phase,

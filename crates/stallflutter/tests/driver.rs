@@ -196,10 +196,9 @@ fn refinement_error(mach: f64, motion: &PitchingMotion, opt: &DriverOptions) -> 
 #[test]
 fn automatic_step_meets_the_accuracy_rule() {
     // The rule of the step policy: the converged cycle's Cl and Cm within 1e-3 of a 10x finer
-    // step at every phase of the output: deep stall at k = 0.1 (frame 10022 conditions: 129
-    // steps), the same at M = 0.1 (the worst measured case: 126 steps) and quasi-static stall
-    // at k = 0.01 (frame 9221: 1257 steps). Measured 1.0e-4, 1.5e-4 and 1.8e-5 at the
-    // steps' own phases.
+    // step at every phase of the output: deep stall at k = 0.1 (frame 10022 conditions: 92
+    // steps), the same at M = 0.1 (the worst measured case: 90 steps) and quasi-static stall
+    // at k = 0.01 (frame 9221: 898 steps). Measured 1.5e-4, 4.0e-4 and 5.0e-5.
     let policy = DriverOptions::default();
     for (mach, k, mean, amp) in [
         (0.301, 0.098, 12.0, 9.9),
@@ -215,7 +214,7 @@ fn automatic_step_meets_the_accuracy_rule() {
         let (dl, dm) = refinement_error(mach, &motion, &policy);
         assert!(dl < 1e-3 && dm < 1e-3, "M {mach} k {k}: dCl {dl:.2e} dCm {dm:.2e}");
     }
-    // The output samples every degree of phase (from the dense output) at 129 steps.
+    // The output samples every degree of phase (from the dense output) at 92 steps.
     let motion = PitchingMotion {
         mean_deg: 12.0,
         amplitude_deg: 9.9,
@@ -225,7 +224,7 @@ fn automatic_step_meets_the_accuracy_rule() {
     let c = model(AeroKind::Bl)
         .pitching(0.301, &motion, &DriverOptions::default())
         .unwrap();
-    assert_eq!((c.steps_per_cycle, c.integration_steps_per_cycle), (360, 129));
+    assert_eq!((c.steps_per_cycle, c.integration_steps_per_cycle), (360, 92));
 }
 
 #[test]

@@ -113,7 +113,7 @@ fn located_switches_lie_on_their_guard() {
         5.0,
         |_| true,
         |seg| {
-            if let (AnyMode::Bl(a), AnyMode::Bl(b)) = (seg.mode, seg.end_mode) {
+            if let (AnyMode::Bl(a), AnyMode::Bl(b)) = (*seg.mode, *seg.end_mode) {
                 if a.phase == FlowPhase::Attached && b.phase == FlowPhase::VortexShedding {
                     assert!(seg.event && seg.mode_changed);
                     let cn = seg.end_state[N_STRUCT + X_CN_PRIME].abs();
