@@ -23,6 +23,7 @@
 
 pub mod aero;
 pub mod case;
+pub mod continuation;
 pub mod driver;
 pub mod error;
 pub mod integrate;
