@@ -103,6 +103,9 @@ pub struct ContinuationOptions {
     pub max_newton_iterations: usize,
     /// Newton tolerance on the scaled residual.
     pub tolerance: f64,
+    /// Airspeeds (m/s) the branches land on exactly when they pass them (e.g. to compare
+    /// amplitudes with simulations at given airspeeds); empty by default.
+    pub probe_speeds_m_s: Vec<f64>,
 }
 
 /// One point of the equilibrium branch.
@@ -563,6 +566,14 @@ impl ContinuationOptions {
                 format!("must be in 1..=1000, got {}", self.max_newton_iterations),
             ));
         }
+        if self.probe_speeds_m_s.len() > 10_000
+            || self.probe_speeds_m_s.iter().any(|p| !(p.is_finite() && *p > 0.0))
+        {
+            return Err(Error::invalid(
+                "probe_speeds_m_s",
+                "at most 10000 airspeeds, each finite and > 0",
+            ));
+        }
         if !(self.tolerance.is_finite() && self.tolerance >= 1e-14 && self.tolerance <= 1e-3) {
             return Err(Error::invalid(
                 "tolerance",
@@ -617,6 +628,7 @@ impl Model {
             settle_duration_s: self.case().simulation.duration_s,
             max_newton_iterations: 20,
             tolerance: 1e-10,
+            probe_speeds_m_s: Vec::new(),
         }
     }
 
@@ -1125,6 +1137,7 @@ impl<'m> Run<'m> {
         let amp_min = 0.5 * opt.hopf_amplitude_deg.to_radians();
         let mut cur = p;
         let mut ds = opt.initial_step;
+        let mut skip_probe = false;
         let (stop, note) = loop {
             if self.points >= opt.max_points {
                 break (StopReason::WorkLimit, format!("{} points computed", opt.max_points));
@@ -1140,10 +1153,42 @@ impl<'m> Run<'m> {
             } else {
                 None
             };
-            let res = match landing {
-                Some(ub) => at_speed(&sh, &cur, ub, &w, opt.max_newton_iterations, opt.tolerance),
-                None => step_from(&sh, &cur, ds, &w, opt.max_newton_iterations, opt.tolerance),
+            // A probe airspeed strictly between this point and the predictor: land on it.
+            let u_cur = zu * sh.scale[n1];
+            let probe = if skip_probe {
+                None
+            } else {
+                opt.probe_speeds_m_s
+                    .iter()
+                    .copied()
+                    .filter(|&p| {
+                        (p - u_cur) * tu > 0.0
+                            && (p - u_cur).abs() > 1e-9 * p.abs()
+                            && (u_pred.clamp(lo, hi) - p) * tu >= 0.0
+                    })
+                    .min_by(|a, b| (a - u_cur).abs().total_cmp(&(b - u_cur).abs()))
             };
+            skip_probe = false;
+            let res = match (probe, landing) {
+                (Some(up), _) => {
+                    match at_speed(&sh, &cur, up, &w, opt.max_newton_iterations, opt.tolerance) {
+                        Ok(q) => Ok(q),
+                        Err(SolveError::WorkLimit) => Err(SolveError::WorkLimit),
+                        Err(_) => {
+                            // The branch may turn before reaching it: a normal step instead.
+                            skip_probe = true;
+                            continue;
+                        }
+                    }
+                }
+                (None, Some(ub)) => {
+                    at_speed(&sh, &cur, ub, &w, opt.max_newton_iterations, opt.tolerance)
+                }
+                (None, None) => {
+                    step_from(&sh, &cur, ds, &w, opt.max_newton_iterations, opt.tolerance)
+                }
+            };
+            let landing = if probe.is_some() { None } else { landing };
             let q = match res {
                 Ok(q) => q,
                 Err(SolveError::WorkLimit) => {
@@ -1164,7 +1209,7 @@ impl<'m> Run<'m> {
                 }
             };
             let cosang = branch::tangent_cos(&cur, &q, &w);
-            if landing.is_none() && cosang < 0.5 && ds > 16.0 * opt.min_step {
+            if landing.is_none() && probe.is_none() && cosang < 0.5 && ds > 16.0 * opt.min_step {
                 ds *= 0.5;
                 continue;
             }
