@@ -130,7 +130,7 @@ pub(crate) fn locate(model: &Model, preset: f64, a: &EqPoint, b: &EqPoint) -> Re
 
 /// Eigenvector of `j` for the eigenvalue `lambda` by complex inverse iteration, normalised so
 /// that its pitch component (index 1) is `-i`.
-fn eigenvector(j: &DMatrix<f64>, lambda: Complex<f64>) -> Result<Vec<Complex<f64>>> {
+pub(crate) fn eigenvector(j: &DMatrix<f64>, lambda: Complex<f64>) -> Result<Vec<Complex<f64>>> {
     let n = j.nrows();
     let shift = lambda * Complex::new(1.0 + 1e-9, 1e-9);
     let a = DMatrix::from_fn(n, n, |r, c| {

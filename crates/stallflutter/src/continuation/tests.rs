@@ -1,267 +1,203 @@
-//! Internal accuracy checks of the continuation (flow map, monodromy, brute force).
+//! Internal accuracy checks of the shooting machinery: the trivial Floquet multiplier, the
+//! finite-difference monodromy matrix against brute-force simulation with a fine step, the
+//! dominant multiplier against the decay of a simulated perturbation, and the continuity of
+//! the event-located flow map across switches of the BL logic. The measured figures are
+//! printed (`--nocapture`) and quoted in `docs/continuation.md`.
 
+use super::hopf::eigenvector;
 use super::shooting::multipliers;
 use super::*;
+use crate::integrate::{simulate_from, SimOptions};
 use crate::Case;
+use nalgebra::{Complex, DMatrix};
 
 fn paper() -> Model {
     Model::new(&Case::dos_santos_2017()).unwrap()
 }
 
-#[test]
-fn probe_fd_accuracy() {
-    let model = paper();
-    let opt = model.continuation_options(12.0, 20.0);
-    for u in [14.2, 15.5] {
-        let (mut sh, p) = settled_orbit(&model, &opt, u);
-        let n = sh.n;
-        let z = p.solved.z.clone();
-        let mode = p.solved.mode;
-        let (r0, _) = sh.residual(&z, &mode).unwrap();
-        println!("U {u}: residual {:.2e} events {}", r0.amax(), p.solved.end.events);
-        for (central, step) in [(false, 1e-8), (false, 1e-7), (false, 1e-6), (false, 1e-5), (true, 1e-6), (true, 1e-5), (true, 1e-4), (true, 1e-3)] {
-            sh.central = central;
-            sh.fd_step = step;
-            let j = sh.jacobian(&z, &mode, &r0).unwrap();
-            let (m, t) = multipliers(&j, n);
-            let tr = (m[t] - nalgebra::Complex::new(1.0, 0.0)).norm();
-            let mx = m.iter().enumerate().filter(|(i, _)| *i != t).map(|(_, v)| v.norm()).fold(0.0, f64::max);
-            println!("  central {central} step {step:.0e}: trivial error {tr:.2e}, max modulus {mx:.6}, top {:?}", &m[..4]);
-        }
-    }
+fn lpw() -> Model {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../cases/lee-price-wong-1999.toml");
+    let text = std::fs::read_to_string(path).unwrap();
+    Model::new(&Case::from_toml_str(&text).unwrap()).unwrap()
 }
 
-#[test]
-fn probe_smoothness() {
-    let model = paper();
-    let opt = model.continuation_options(12.0, 20.0);
-    let mut run_opt = opt.clone();
-    run_opt.tolerance = 1e-3;
-    let (sh, p) = settled_orbit(&model, &run_opt, 13.6);
-    let z = p.solved.z.clone();
-    let mode = p.solved.mode;
-    let (r0, _) = sh.residual(&z, &mode).unwrap();
-    for k in [1usize, 3, 12, 13, 16] {
-        let mut line = format!("dir {k}:");
-        for t in [-1e-3, -1e-4, -1e-5, -1e-6, 1e-6, 1e-5, 1e-4, 1e-3] {
-            let mut zz = z.clone();
-            zz[k] += t;
-            let (r, _) = sh.residual(&zz, &mode).unwrap();
-            line += &format!(" {:+.4e}", (r[12] - r0[12]) / t);
-        }
-        println!("{line}");
-    }
-}
-
-#[test]
-fn probe_newton_line() {
-    let model = paper();
-    let opt = model.continuation_options(12.0, 20.0);
-    let mut run_opt = opt.clone();
-    run_opt.tolerance = 1e-3;
-    let (sh, p) = settled_orbit(&model, &run_opt, 13.6);
+/// The monodromy matrix (unscaled states) of a solved point.
+fn monodromy(sh: &Shooting<'_>, p: &Point) -> DMatrix<f64> {
     let n = sh.n;
-    let mut z = p.solved.z.clone();
-    let mut mode = p.solved.mode;
-    for it in 0..6 {
-        let (r0, end) = sh.residual(&z, &mode).unwrap();
-        let j = sh.jacobian(&z, &mode, &r0).unwrap();
-        let mut m = nalgebra::DMatrix::zeros(n + 2, n + 2);
-        m.view_mut((0, 0), (n + 1, n + 2)).copy_from(&j);
-        m[(n + 1, n + 1)] = 1.0;
-        let mut rhs = nalgebra::DVector::zeros(n + 2);
-        for i in 0..=n {
-            rhs[i] = -r0[i];
-        }
-        let sv = m.clone().svd(false, false).singular_values;
-        let dz = m.lu().solve(&rhs).unwrap();
-        let mut line = format!("it {it} |r| {:.3e} smin {:.2e} smax {:.2e} dz {:.2e}:", r0.amax(), sv.min(), sv.max(), dz.amax());
-        for lam in [0.25, 0.5, 1.0] {
-            let (r, _) = sh.residual(&(&z + &dz * lam), &mode).unwrap();
-            line += &format!(" {lam}: {:.3e} (i{})", r.amax(), r.iamax());
-        }
-        println!("{line}");
-        println!("   r0 = {:?}", r0.iter().map(|v| format!("{v:.1e}")).collect::<Vec<_>>());
-        z += dz;
-        mode = end.mode;
-    }
-}
-
-#[test]
-fn probe_line_scan() {
-    let model = paper();
-    let opt = model.continuation_options(12.0, 20.0);
-    let mut run_opt = opt.clone();
-    run_opt.tolerance = 1e-3;
-    let (sh, p) = settled_orbit(&model, &run_opt, 13.6);
-    let n = sh.n;
-    let z = p.solved.z.clone();
-    let mode = p.solved.mode;
-    let (r0, _) = sh.residual(&z, &mode).unwrap();
-    let j = sh.jacobian(&z, &mode, &r0).unwrap();
-    let mut m = nalgebra::DMatrix::zeros(n + 2, n + 2);
-    m.view_mut((0, 0), (n + 1, n + 2)).copy_from(&j);
-    m[(n + 1, n + 1)] = 1.0;
-    let mut rhs = nalgebra::DVector::zeros(n + 2);
-    for i in 0..=n {
-        rhs[i] = -r0[i];
-    }
-    let dz = m.lu().solve(&rhs).unwrap();
-    println!("dz = {:?}", dz.iter().map(|v| format!("{v:.1e}")).collect::<Vec<_>>());
-    for k in 0..=20 {
-        let lam = k as f64 / 20.0;
-        let (r, e) = sh.residual(&(&z + &dz * lam), &mode).unwrap();
-        let lin = &r0 + &j * &dz * lam;
-        println!("lam {lam:.2} r12 {:+.5e} lin {:+.5e} r1 {:+.4e} r16 {:+.4e} ev {}", r[12], lin[12], r[1], r[16], e.events);
-    }
-}
-
-#[test]
-fn probe_dt() {
-    let model = paper();
-    for dt in [2e-3, 1e-3, 5e-4, 2.5e-4] {
-        let mut opt = model.continuation_options(12.0, 20.0);
-        opt.dt_s = dt;
-        let (_sh, p) = settled_orbit(&model, &opt, 15.5);
-        println!("mode {:?}", p.solved.mode);
-        println!("dt {dt:.1e}: trivial error {:.3e} max modulus {:.6} amplitude {:.5} deg events {}", p.trivial_error(), p.max_modulus(), p.pitch_amplitude().to_degrees(), p.solved.end.events);
-    }
-}
-
-#[test]
-fn probe_dalpha() {
-    for da in [2.1, 0.0] {
-        let mut case = Case::dos_santos_2017();
-        case.aero.beddoes_leishman.d_alpha1_deg = da;
-        let model = Model::new(&case).unwrap();
-        for dt in [1e-3, 2.5e-4] {
-            let mut opt = model.continuation_options(12.0, 20.0);
-            opt.dt_s = dt;
-            let (_sh, p) = settled_orbit(&model, &opt, 15.5);
-            println!("dalpha {da} dt {dt:.1e}: trivial error {:.3e} max modulus {:.6} amplitude {:.5} deg events {}", p.trivial_error(), p.max_modulus(), p.pitch_amplitude().to_degrees(), p.solved.end.events);
+    let mut m = DMatrix::zeros(n, n);
+    for r in 0..n {
+        for c in 0..n {
+            m[(r, c)] = p.solved.jac[(r, c)] * sh.scale[r] / sh.scale[c] + if r == c { 1.0 } else { 0.0 };
         }
     }
+    m
 }
 
-#[test]
-fn probe_shift() {
-    let mut case = Case::dos_santos_2017();
-    case.aero.beddoes_leishman.d_alpha1_deg = 0.0;
-    let model = Model::new(&case).unwrap();
-    for dt in [1e-3, 2.5e-4] {
-        let mut opt = model.continuation_options(12.0, 20.0);
-        opt.dt_s = dt;
-        let (sh, p) = settled_orbit(&model, &opt, 15.5);
-        let n = sh.n;
-        let (y0, _t, u) = sh.unpack(&p.solved.z);
-        let sys = model.system(u, 0.0).unwrap();
-        let mut f0 = [0.0; MAX_STATES];
-        sys.rhs(&y0, &p.solved.mode, crate::aero::Branch::AsWritten, &mut f0);
-        let base = sh.flow_period(&p.solved.z, &p.solved.mode).unwrap();
-        for eps in [1e-7, 1e-6, 1e-5, 1e-4] {
-            let mut y = y0;
-            for i in 0..n {
-                y[i] += eps * f0[i];
-            }
-            let z = sh.pack(&y, sh.unpack(&p.solved.z).1, u);
-            let e = sh.flow_period(&z, &p.solved.mode).unwrap();
-            let mut worst = (0.0, 0);
-            for i in 0..n {
-                let d = ((e.y[i] - base.y[i]) / eps - f0[i]) / (f0[i].abs() + sh.scale[i] * 1.0);
-                if d.abs() > worst.0 { worst = (d.abs(), i); }
-            }
-            println!("dt {dt:.1e} eps {eps:.0e}: worst rel defect {:.3e} at {} events {}", worst.0, worst.1, e.events);
-        }
+/// The dominant non-trivial multiplier and a real direction of its eigenspace (unscaled).
+fn dominant(sh: &Shooting<'_>, p: &Point) -> (Complex<f64>, StateVec) {
+    let m = monodromy(sh, p);
+    let (mu, triv) = multipliers(&p.solved.jac, sh.n);
+    let k = (0..mu.len()).find(|&i| i != triv).unwrap();
+    let v = eigenvector(&m, mu[k]).unwrap();
+    let mut y = [0.0; MAX_STATES];
+    let nrm = (0..N_STRUCT).map(|i| v[i].re.abs() / sh.scale[i]).fold(0.0, f64::max);
+    for i in 0..sh.n {
+        y[i] = v[i].re / nrm;
     }
+    (mu[k], y)
 }
 
-#[test]
-fn probe_events() {
-    let mut case = Case::dos_santos_2017();
-    case.aero.beddoes_leishman.d_alpha1_deg = 0.0;
-    let model = Model::new(&case).unwrap();
-    let mut opt = model.continuation_options(12.0, 20.0);
-    opt.dt_s = 2.5e-4;
-    let (sh, p) = settled_orbit(&model, &opt, 15.5);
-    let n = sh.n;
-    let (y0, _t, u) = sh.unpack(&p.solved.z);
+/// Brute-force end state after one period with the library's simulation at `dt / refine`.
+fn brute_period(model: &Model, sh: &Shooting<'_>, p: &Point, y0: &StateVec, refine: usize) -> StateVec {
+    let (_, period, u) = sh.unpack(&p.solved.z);
     let sys = model.system(u, 0.0).unwrap();
+    let steps = sh.steps.get() * refine;
+    let opt = SimOptions {
+        dt: period / steps as f64,
+        duration: period,
+        output_every: steps,
+        ..SimOptions::default()
+    };
+    simulate_from(&sys, &opt, *y0, p.solved.mode).final_state
+}
+
+/// Relative error of the monodromy action on `v` against a brute-force secant with
+/// amplitude `eps` at step `dt / refine` (slow states, scaled).
+fn action_error(model: &Model, sh: &Shooting<'_>, p: &Point, v: &StateVec, eps: f64, refine: usize) -> f64 {
+    let n = sh.n;
+    let (y0, _, _) = sh.unpack(&p.solved.z);
+    let m = monodromy(sh, p);
+    let mut yp = y0;
+    let mut ym = y0;
+    for i in 0..n {
+        yp[i] += eps * v[i];
+        ym[i] -= eps * v[i];
+    }
+    let ep = brute_period(model, sh, p, &yp, refine);
+    let em = brute_period(model, sh, p, &ym, refine);
+    let mut num: f64 = 0.0;
+    let mut den: f64 = 0.0;
+    for r in 0..N_STRUCT {
+        let mv: f64 = (0..n).map(|c| m[(r, c)] * v[c]).sum();
+        let bf = (ep[r] - em[r]) / (2.0 * eps);
+        num = num.max(((mv - bf) / sh.scale[r]).abs());
+        den = den.max((mv / sh.scale[r]).abs());
+    }
+    num / den
+}
+
+#[test]
+fn trivial_multiplier_is_one_to_the_measured_accuracy() {
+    let m = lpw();
+    let opt = m.continuation_options(6.0, 8.0);
+    let (_, p) = settled_orbit(&m, &opt, 7.0);
+    println!("LPW U* 7.0: trivial multiplier error {:.2e}", p.trivial_error());
+    assert!(p.trivial_error() < 1e-6);
+    let m = paper();
+    for (u, tol) in [(14.2, 1e-5), (15.5, 3e-3)] {
+        let mut opt = m.continuation_options(12.0, 20.0);
+        let (_, p) = settled_orbit(&m, &opt, u);
+        println!(
+            "paper {u} m/s, dt 1 ms: trivial multiplier error {:.2e} ({} switches per period)",
+            p.trivial_error(),
+            p.solved.end.events
+        );
+        assert!(p.trivial_error() < tol);
+        opt.dt_s = 5e-4;
+        let (_, p) = settled_orbit(&m, &opt, u);
+        println!("paper {u} m/s, dt 0.5 ms: trivial multiplier error {:.2e}", p.trivial_error());
+    }
+}
+
+#[test]
+fn forward_and_central_differences_agree() {
+    let m = paper();
+    let opt = m.continuation_options(12.0, 20.0);
+    let (mut sh, p) = settled_orbit(&m, &opt, 15.5);
+    let (r0, _) = sh.residual(&p.solved.z, &p.solved.mode).unwrap();
+    sh.central = true;
+    sh.fd_step = 1e-5;
+    let jc = sh.jacobian(&p.solved.z, &p.solved.mode, &r0).unwrap();
+    let d = (&jc - &p.solved.jac).amax() / jc.amax();
+    let (mc, tc) = multipliers(&jc, sh.n);
+    let dm = (mc.iter().enumerate().filter(|(i, _)| *i != tc).map(|(_, v)| v.norm()).fold(0.0, f64::max)
+        - p.max_modulus())
+    .abs();
+    println!("paper 15.5 m/s: forward (1e-7) vs central (1e-5) Jacobian: max rel. difference {d:.2e}, max modulus difference {dm:.2e}");
+    assert!(d < 1e-4 && dm < 1e-5);
+}
+
+#[test]
+fn monodromy_equals_brute_force_simulation() {
+    // Smooth model: the action of M on its dominant direction equals a fine-step secant.
+    let m = lpw();
+    let opt = m.continuation_options(6.0, 8.0);
+    let (sh, p) = settled_orbit(&m, &opt, 7.0);
+    let (mu, v) = dominant(&sh, &p);
+    let e = action_error(&m, &sh, &p, &v, 1e-4, 4);
+    println!("LPW U* 7.0: dominant multiplier {mu:.5}, |Mv - brute force| / |Mv| = {e:.2e}");
+    assert!(e < 1e-3);
+    // Stalled orbit with 8 switches per period: the located-switch FD monodromy against a
+    // simulation with a 50x finer step (step-boundary switching, whose error is then small).
+    let m = paper();
+    let opt = m.continuation_options(12.0, 20.0);
+    for u in [14.2, 15.5] {
+        let (sh, p) = settled_orbit(&m, &opt, u);
+        let (mu, v) = dominant(&sh, &p);
+        let e = action_error(&m, &sh, &p, &v, 1e-3, 50);
+        println!(
+            "paper {u} m/s ({} switches): dominant multiplier {mu:.5} (|mu| {:.5}), |Mv - brute force| / |Mv| = {e:.2e}",
+            p.solved.end.events,
+            mu.norm()
+        );
+        assert!(e < 0.05, "{e}");
+    }
+}
+
+#[test]
+fn the_located_flow_map_is_continuous_where_the_step_boundary_map_jumps() {
+    let m = paper();
+    let opt = m.continuation_options(12.0, 20.0);
+    let (sh, p) = settled_orbit(&m, &opt, 15.5);
+    let (y0, period, u) = sh.unpack(&p.solved.z);
+    let sys = m.system(u, 0.0).unwrap();
+    let steps = sh.steps.get();
+    let h = period / steps as f64;
+    let opt_sim = SimOptions {
+        dt: h,
+        duration: period,
+        output_every: steps,
+        ..SimOptions::default()
+    };
+    // Shift the initial state along the orbit (y0 + tau f(y0)) over two steps in 100
+    // increments: every switch time moves across a step boundary.
     let mut f0 = [0.0; MAX_STATES];
     sys.rhs(&y0, &p.solved.mode, crate::aero::Branch::AsWritten, &mut f0);
-    std::env::set_var("SF_EVENTS", "1");
-    eprintln!("BASE");
-    let _ = sh.flow_period(&p.solved.z, &p.solved.mode).unwrap();
-    let eps = 1e-5;
-    let mut y = y0;
-    for i in 0..n {
-        y[i] += eps * f0[i];
-    }
-    eprintln!("SHIFTED by {eps}");
-    let z = sh.pack(&y, sh.unpack(&p.solved.z).1, u);
-    let _ = sh.flow_period(&z, &p.solved.mode).unwrap();
-    std::env::remove_var("SF_EVENTS");
-}
-
-#[test]
-fn probe_fd_small_dt() {
-    let mut case = Case::dos_santos_2017();
-    case.aero.beddoes_leishman.d_alpha1_deg = 0.0;
-    let model = Model::new(&case).unwrap();
-    for dt in [1e-3, 5e-4, 2.5e-4, 1.25e-4] {
-        let mut opt = model.continuation_options(12.0, 20.0);
-        opt.dt_s = dt;
-        let (mut sh, p) = settled_orbit(&model, &opt, 15.5);
-        let n = sh.n;
-        let z = p.solved.z.clone();
-        let mode = p.solved.mode;
-        let (r0, _) = sh.residual(&z, &mode).unwrap();
-        let mut line = format!("dt {dt:.2e}:");
-        for (central, step) in [(false, 1e-7), (true, 1e-5), (true, 1e-4), (true, 1e-3)] {
-            sh.central = central;
-            sh.fd_step = step;
-            let j = sh.jacobian(&z, &mode, &r0).unwrap();
-            let (m, t) = multipliers(&j, n);
-            line += &format!(" [{central} {step:.0e}] {:.2e}", (m[t] - nalgebra::Complex::new(1.0, 0.0)).norm());
+    let mut located = Vec::new();
+    let mut boundary = Vec::new();
+    for k in 0..100 {
+        let tau = 2.0 * h * k as f64 / 100.0;
+        let mut y = y0;
+        for i in 0..sh.n {
+            y[i] += tau * f0[i];
         }
-        println!("{line}");
+        let e = flow::flow(&sys, &y, &p.solved.mode, flow::Stop::Time { period, steps }).unwrap();
+        located.push(e.y[0]);
+        boundary.push(simulate_from(&sys, &opt_sim, y, p.solved.mode).final_state[0]);
     }
-}
-
-#[test]
-fn probe_kinks() {
-    let model = paper();
-    let opt = model.continuation_options(12.0, 20.0);
-    let (sh, p) = settled_orbit(&model, &opt, 14.2);
-    std::env::set_var("SF_KINKS", "1");
-    let _ = sh.flow_period(&p.solved.z, &p.solved.mode).unwrap();
-    std::env::remove_var("SF_KINKS");
-}
-
-#[test]
-fn probe_split_mechanics() {
-    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../cases/lee-price-wong-1999.toml")).unwrap();
-    for law in ["", "bilinear"] {
-        let mut case = Case::from_toml_str(&text).unwrap();
-        if law == "bilinear" {
-            case.structure.plunge_spring = crate::structure::SpringLaw::Bilinear { breakpoint: 0.1, outer_ratio: 1.0 };
-        }
-        let model = Model::new(&case).unwrap();
-        let opt = model.continuation_options(6.0, 8.0);
-        let (_sh, p) = settled_orbit(&model, &opt, 7.0);
-        println!("law {law:?}: trivial error {:.3e} max modulus {:.6}", p.trivial_error(), p.max_modulus());
-    }
-}
-
-#[test]
-fn probe_split_bl() {
-    for law in ["", "bilinear"] {
-        let mut case = Case::dos_santos_2017();
-        if law == "bilinear" {
-            case.structure.plunge_spring = crate::structure::SpringLaw::Bilinear { breakpoint: 0.1, outer_ratio: 1.0 };
-        }
-        let model = Model::new(&case).unwrap().with_aero(AeroKind::BlAttached);
-        let opt = model.continuation_options(12.0, 20.0);
-        let (_sh, p) = settled_orbit(&model, &opt, 14.2);
-        println!("bl-attached law {law:?}: trivial error {:.3e} max modulus {:.6}", p.trivial_error(), p.max_modulus());
-    }
+    // Largest deviation from a straight line (second differences).
+    let curv = |x: &[f64]| {
+        x.windows(3)
+            .map(|w| (w[2] - 2.0 * w[1] + w[0]).abs())
+            .fold(0.0, f64::max)
+    };
+    let slope = (located[99] - located[0]) / 99.0;
+    let (cl, cb) = (curv(&located), curv(&boundary));
+    println!(
+        "plunge after one period, initial state shifted along the orbit over two steps in 100 \
+         increments: mean increment {slope:.3e}, largest second difference: located switches \
+         {cl:.2e}, step-boundary switches {cb:.2e}"
+    );
+    assert!(cl < 0.1 * slope.abs(), "located map not smooth: {cl}");
+    assert!(cb > 100.0 * cl, "the step-boundary map was expected to jump");
 }
