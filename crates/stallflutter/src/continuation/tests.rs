@@ -201,3 +201,115 @@ fn the_located_flow_map_is_continuous_where_the_step_boundary_map_jumps() {
     assert!(cl < 0.1 * slope.abs(), "located map not smooth: {cl}");
     assert!(cb > 100.0 * cl, "the step-boundary map was expected to jump");
 }
+
+#[test]
+fn dominant_multiplier_equals_the_decay_of_a_simulated_perturbation() {
+    // Brute force: the library's simulation (step 1/10 of the shooting step) from the orbit
+    // and from the orbit perturbed along the dominant Floquet direction; the deviation after
+    // k periods decays like mu^k.
+    let m = paper();
+    let opt = m.continuation_options(12.0, 20.0);
+    let (sh, p) = settled_orbit(&m, &opt, 14.2);
+    let (mu, v) = dominant(&sh, &p);
+    assert!(mu.im == 0.0);
+    let (y0, period, u) = sh.unpack(&p.solved.z);
+    let sys = m.system(u, 0.0).unwrap();
+    let refine = 10;
+    let steps = sh.steps.get() * refine;
+    let mut yp = y0;
+    for i in 0..sh.n {
+        yp[i] += 1e-4 * v[i];
+    }
+    let mut dev = Vec::new();
+    // Periods 1..4: later the non-decaying phase shift of the perturbed orbit (multiplier 1)
+    // dominates the deviation.
+    for k in 1..=4 {
+        let opt = SimOptions {
+            dt: period / steps as f64,
+            duration: k as f64 * period,
+            output_every: steps,
+            ..SimOptions::default()
+        };
+        let a = simulate_from(&sys, &opt, y0, p.solved.mode).final_state;
+        let b = simulate_from(&sys, &opt, yp, p.solved.mode).final_state;
+        dev.push((0..N_STRUCT).map(|i| ((b[i] - a[i]) / sh.scale[i]).abs()).fold(0.0, f64::max));
+    }
+    let ratio = (dev[3] / dev[0]).powf(1.0 / 3.0);
+    println!(
+        "paper 14.2 m/s: dominant multiplier {:.5}, decay of a simulated perturbation per period {ratio:.5} ({:+.2} %)",
+        mu.re,
+        100.0 * (ratio - mu.re) / mu.re
+    );
+    assert!((ratio - mu.re).abs() < 2e-3 * mu.re);
+}
+
+#[test]
+fn complex_multiplier_pair_of_a_stalled_orbit_equals_simulated_decay() {
+    // Stalled orbit (8 switches per period), dominant pair 0.175 +- 0.096i: fit
+    // d_{k+2} = a d_{k+1} + b d_k to the deviations of a simulation with located switches and
+    // a step 1/20 of the shooting step, and compare the roots of z^2 - a z - b with the pair.
+    // (The library's simulation, with switches at step boundaries, is too noisy for the
+    // small perturbations this needs: its one-period action is compared in
+    // `monodromy_equals_brute_force_simulation`.)
+    const EPS: f64 = 1e-4;
+    const REFINE: usize = 20;
+    let m = paper();
+    let opt = m.continuation_options(12.0, 20.0);
+    let (sh, p) = settled_orbit(&m, &opt, 15.5);
+    let (mu, v) = dominant(&sh, &p);
+    let (y0, period, u) = sh.unpack(&p.solved.z);
+    let sys = m.system(u, 0.0).unwrap();
+    let steps = sh.steps.get() * REFINE;
+    let mut yp = y0;
+    for i in 0..sh.n {
+        yp[i] += EPS * v[i];
+    }
+    let mut dev: Vec<[f64; N_STRUCT]> = Vec::new();
+    for k in 0..=4 {
+        let d = if k == 0 {
+            let mut d = [0.0; N_STRUCT];
+            for i in 0..N_STRUCT {
+                d[i] = EPS * v[i] / sh.scale[i];
+            }
+            d
+        } else {
+            let stop = flow::Stop::Time {
+                period: k as f64 * period,
+                steps: k * steps,
+            };
+            let a = flow::flow(&sys, &y0, &p.solved.mode, stop).unwrap().y;
+            let b = flow::flow(&sys, &yp, &p.solved.mode, stop).unwrap().y;
+            let mut d = [0.0; N_STRUCT];
+            for i in 0..N_STRUCT {
+                d[i] = (b[i] - a[i]) / sh.scale[i];
+            }
+            d
+        };
+        dev.push(d);
+    }
+    // Least squares for (a, b) over k = 0..2 and the four structural components.
+    let mut ata = [[0.0; 2]; 2];
+    let mut atb = [0.0; 2];
+    for k in 0..3 {
+        for i in 0..N_STRUCT {
+            let row = [dev[k + 1][i], dev[k][i]];
+            for r in 0..2 {
+                for c in 0..2 {
+                    ata[r][c] += row[r] * row[c];
+                }
+                atb[r] += row[r] * dev[k + 2][i];
+            }
+        }
+    }
+    let det = ata[0][0] * ata[1][1] - ata[0][1] * ata[1][0];
+    let a = (atb[0] * ata[1][1] - ata[0][1] * atb[1]) / det;
+    let b = (ata[0][0] * atb[1] - ata[1][0] * atb[0]) / det;
+    let disc = Complex::new(a * a + 4.0 * b, 0.0).sqrt();
+    let z = (Complex::new(a, 0.0) + disc) / 2.0;
+    println!(
+        "paper 15.5 m/s: dominant pair {mu:.5} (|mu| {:.5}); from the simulated decay {z:.5} (|mu| {:.5})",
+        mu.norm(),
+        z.norm()
+    );
+    assert!((z.norm() - mu.norm()).abs() < 0.03 * mu.norm());
+}
