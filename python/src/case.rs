@@ -376,6 +376,83 @@ impl PyCase {
         sweep::arrays(py, &points)
     }
 
+    /// Continuation of limit cycles with Floquet stability, as `stallflutter continue --json`.
+    ///
+    /// Give exactly one of `speeds` and `reduced_velocities` (a pair `(A, B)`, `0 < A < B`).
+    /// The static equilibrium is followed over the range and its Hopf points located and
+    /// classified; the branches of periodic orbits (stable and unstable) are continued from
+    /// every Hopf point in the range and, if none reaches the upper end, from the cycle a
+    /// simulation settles on there (see the library's `continuation` module and
+    /// `docs/continuation.md`).
+    ///
+    /// Args:
+    ///     speeds: airspeed range `(A, B)` (m/s).
+    ///     reduced_velocities: range of `U / (b w_t)` instead of `speeds`.
+    ///     preset_deg: preset angle (deg); `None` = the case's `structure.preset_deg`.
+    ///     aero: `"bl"`, `"bl-attached"`, `"wagner"` or `"quasi-steady"`; `None` = the case's
+    ///         `[aero] model`.
+    ///     from_simulation: start only from the cycle settled by a simulation at this
+    ///         airspeed (unit of the range), continued both ways.
+    ///     at: airspeeds (unit of the range) the branches land on exactly when they pass.
+    ///     max_points: largest number of orbit points over all branches.
+    ///     full: return the complete result (equilibrium branch, every multiplier, segments
+    ///         with their stop reasons, work counters) instead of the CLI's record.
+    ///
+    /// Returns:
+    ///     dict equal to `stallflutter continue --json`: `hopf` (`speed_m_s`,
+    ///     `reduced_velocity`, `frequency_hz`, `kind`), `folds` (`speed_m_s`,
+    ///     `reduced_velocity`, `pitch_amplitude_deg`), `other_bifurcations` (`kind`,
+    ///     `speed_m_s`) and `branch` (`speed_m_s`, `reduced_velocity`, `period_s`,
+    ///     `pitch_amplitude_deg`, `plunge_amplitude_mm`, `max_floquet_modulus`, `stable`;
+    ///     amplitudes are half the peak-to-peak).
+    ///
+    /// Raises:
+    ///     ArgumentError: a bad range, preset, `aero` (`"theodorsen"` is frequency domain),
+    ///         `from_simulation` outside the range or where the simulation decays.
+    ///     NumericalError: the equilibrium or a Hopf point could not be found.
+    #[pyo3(
+        signature = (
+            speeds = None,
+            reduced_velocities = None,
+            preset_deg = None,
+            aero = None,
+            from_simulation = None,
+            at = Vec::new(),
+            max_points = 400,
+            full = false,
+        ),
+        text_signature = "($self, speeds=None, reduced_velocities=None, preset_deg=None, \
+                          aero=None, from_simulation=None, at=(), max_points=400, full=False)"
+    )]
+    #[allow(clippy::too_many_arguments)]
+    fn continuation<'py>(
+        &self,
+        py: Python<'py>,
+        speeds: Option<(f64, f64)>,
+        reduced_velocities: Option<(f64, f64)>,
+        preset_deg: Option<f64>,
+        aero: Option<&str>,
+        from_simulation: Option<f64>,
+        at: Vec<f64>,
+        max_points: i64,
+        full: bool,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        crate::continuation::run(
+            py,
+            &self.inner,
+            crate::continuation::ContinuationArgs {
+                speeds,
+                reduced_velocities,
+                preset_deg,
+                aero,
+                from_simulation,
+                at,
+                max_points,
+                full,
+            },
+        )
+    }
+
     /// Prescribed pitching motion on this case, aerodynamic model alone, as
     /// `stallflutter pitching CASE`: `stallflutter.pitching(..., case=self)`.
     ///

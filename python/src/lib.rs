@@ -10,14 +10,17 @@
 //! * [`convert`]: argument parsing shared by all entry points (aerodynamic model, airspeed or
 //!   reduced velocity, preset) and the serde -> Python conversion of library records.
 //! * [`case`]: the `Case` class (construction, serialization, `flutter`, `simulate`,
-//!   `stability`, `sweep`, `sweep_arrays`, `pitching`).
+//!   `stability`, `sweep`, `sweep_arrays`, `continuation`, `pitching`).
 //! * [`simulation`]: the `Simulation` result class (numpy time series + summary dict).
 //! * [`sweep`]: argument resolution and result conversion of `Case.sweep` /
 //!   `Case.sweep_arrays` (the library's bifurcation sweep, as the CLI's `sweep --json`).
+//! * [`continuation`]: argument resolution of `Case.continuation` (the library's limit-cycle
+//!   continuation, as the CLI's `continue --json`).
 //! * [`driver`]: `stallflutter.pitching` / `Case.pitching`, the prescribed-motion driver (the
 //!   CLI's `pitching --json`), and the `Pitching` result class (numpy cycle + summary dict).
 
 mod case;
+mod continuation;
 mod convert;
 mod driver;
 mod errors;

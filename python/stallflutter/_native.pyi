@@ -1,7 +1,7 @@
 """Type stubs of the native extension module `stallflutter._native`."""
 
 import os
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 from typing import Any, Final, Literal, SupportsFloat, TypedDict, final
 
 import numpy as np
@@ -76,7 +76,8 @@ class Case:
 
     Build with `Case.default()`, `Case.from_toml(path)`, `Case.from_toml_str(text)` or
     `Case.from_dict(d)`; to change a value, edit `to_dict()` and call `from_dict` again.
-    Analyses: `flutter`, `simulate`, `stability`, `sweep`, `sweep_arrays` and `pitching`.
+    Analyses: `flutter`, `simulate`, `stability`, `sweep`, `sweep_arrays`, `continuation`
+    and `pitching`.
     Aerodynamic models (`aero=`): `"bl"`, `"bl-attached"`, `"wagner"`, `"quasi-steady"`
     (time domain, every analysis) and `"theodorsen"` (frequency domain, `flutter` only).
     """
@@ -200,6 +201,32 @@ class Case:
         `incidence_max_deg`, `vortex_incidence_deg`, `reattachment_incidence_deg` (the other
         columns of the CLI's `bifurcation.csv`), `pitch_pp_deg` and `plunge_pp_mm`. Same
         arguments and errors as `sweep`.
+        """
+    def continuation(
+        self,
+        speeds: tuple[float, float] | None = None,
+        reduced_velocities: tuple[float, float] | None = None,
+        preset_deg: float | None = None,
+        aero: _TimeDomainAero | None = None,
+        from_simulation: float | None = None,
+        at: Sequence[float] = (),
+        max_points: int = 400,
+        full: bool = False,
+    ) -> dict[str, Any]:
+        """Limit-cycle continuation with Floquet stability, as `stallflutter continue --json`.
+
+        Give exactly one of `speeds` / `reduced_velocities` (`(A, B)`, `0 < A < B`). Hopf
+        points are located on the equilibrium branch and classified; branches of stable and
+        unstable cycles are continued from them (and from the simulated cycle at the upper end
+        if no branch reaches it, or only from `from_simulation`, an airspeed in the unit of
+        the range). `at`: airspeeds the branches land on exactly. Returns a dict with `hopf`
+        (`speed_m_s`, `reduced_velocity`, `frequency_hz`, `kind`), `folds` (`speed_m_s`,
+        `reduced_velocity`, `pitch_amplitude_deg`), `other_bifurcations` (`kind`,
+        `speed_m_s`) and `branch` (`speed_m_s`, `reduced_velocity`, `period_s`,
+        `pitch_amplitude_deg`, `plunge_amplitude_mm`, `max_floquet_modulus`, `stable`); with
+        `full=True` the complete result (equilibrium branch, all multipliers, segments).
+        Raises `ArgumentError` for bad arguments, `NumericalError` if the equilibrium or a
+        Hopf point cannot be found.
         """
     def pitching(
         self,

@@ -11,6 +11,7 @@ use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+mod continue_cmd;
 mod measured_cmd;
 mod pitching;
 mod plots;
@@ -40,6 +41,9 @@ enum Command {
     Stability(StabilityArgs),
     /// Bifurcation diagram: settled response vs airspeed for each preset (up, down, fresh branches).
     Sweep(SweepArgs),
+    /// Continuation of limit cycles: Hopf points and their type, stable and unstable branches with
+    /// Floquet multipliers, folds and other bifurcations.
+    Continue(continue_cmd::ContinueArgs),
     /// Regenerate every analysis of dos Santos et al. (2017): figures, CSV, summary.json, report.html.
     Reproduce(ReproduceArgs),
     /// Measured wind-tunnel signals: bifurcation diagram, spectra, Hopf onset estimate.
@@ -255,6 +259,7 @@ fn run(cli: Cli) -> Result<()> {
         Command::Simulate(a) => simulate(a),
         Command::Stability(a) => stability(a),
         Command::Sweep(a) => sweep_cmd(a),
+        Command::Continue(a) => continue_cmd::run(a),
         Command::Reproduce(a) => reproduce_cmd(a),
         Command::Measured { command } => measured_cmd::measured(command),
         Command::Identify { command } => measured_cmd::identify(command),

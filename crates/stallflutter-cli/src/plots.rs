@@ -16,6 +16,8 @@ pub enum Mark {
     Square,
     Cross,
     Dot,
+    /// Filled diamond (bifurcation points).
+    Diamond,
 }
 
 /// Line of a series.
@@ -200,6 +202,9 @@ where
                 (Line::None, Mark::Dot) => {
                     anno.legend(move |(x, y)| Circle::new((x + 11, y), 2, c.filled()));
                 }
+                (Line::None, Mark::Diamond) => {
+                    anno.legend(move |(x, y)| diamond((x + 11, y), c));
+                }
                 (Line::None, _) => {
                     anno.legend(move |(x, y)| Circle::new((x + 11, y), 4, c.stroke_width(2)));
                 }
@@ -246,6 +251,12 @@ where
                 Mark::Cross => chart
                     .draw_series(pts.iter().map(|&p| Cross::new(p, 4, c.stroke_width(2))))
                     .map(|_| ()),
+                Mark::Diamond => chart
+                    .draw_series(pts.iter().map(|&p| {
+                        EmptyElement::at(p)
+                            + Polygon::new(vec![(0, -6), (6, 0), (0, 6), (-6, 0)], c.filled())
+                    }))
+                    .map(|_| ()),
                 Mark::None => Ok(()),
             }
             .map_err(|e| anyhow!("plot: {e:?}"))?;
@@ -262,6 +273,14 @@ where
             .map_err(|e| anyhow!("plot: {e:?}"))?;
     }
     Ok(())
+}
+
+/// A filled diamond marker centred at pixel `(x, y)` (legend entries).
+fn diamond(
+    (x, y): (i32, i32),
+    c: RGBColor,
+) -> Polygon<(i32, i32)> {
+    Polygon::new(vec![(x, y - 6), (x + 6, y), (x, y + 6), (x - 6, y)], c.filled())
 }
 
 fn draw_all<DB: DrawingBackend>(
