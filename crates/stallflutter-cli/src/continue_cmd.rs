@@ -53,8 +53,14 @@ fn parse_pair(s: &str) -> std::result::Result<(f64, f64), String> {
     if parts.len() != 2 {
         return Err(format!("expected A:B, got `{s}`"));
     }
-    let a: f64 = parts[0].trim().parse().map_err(|e| format!("`{}`: {e}", parts[0]))?;
-    let b: f64 = parts[1].trim().parse().map_err(|e| format!("`{}`: {e}", parts[1]))?;
+    let a: f64 = parts[0]
+        .trim()
+        .parse()
+        .map_err(|e| format!("`{}`: {e}", parts[0]))?;
+    let b: f64 = parts[1]
+        .trim()
+        .parse()
+        .map_err(|e| format!("`{}`: {e}", parts[1]))?;
     if !(a.is_finite() && b.is_finite() && a > 0.0 && b > a) {
         return Err(format!("need 0 < A < B, got `{s}`"));
     }
@@ -177,7 +183,11 @@ fn print_tables(c: &Continuation, r: &ContinuationRecord) {
             f.speed_m_s,
             f.reduced_velocity,
             f.pitch_amplitude_deg,
-            if f.smooth { "" } else { " (at a kink of the model)" }
+            if f.smooth {
+                ""
+            } else {
+                " (at a kink of the model)"
+            }
         );
     }
     for o in &c.other_bifurcations {
@@ -231,9 +241,17 @@ fn csv_text(header: &[&str], rows: &[Vec<String>]) -> Result<String> {
     Ok(String::from_utf8(w.into_inner()?)?)
 }
 
-fn write_out(dir: &Path, c: &Continuation, sweep: Option<&[SweepPoint]>, reduced: bool) -> Result<()> {
+fn write_out(
+    dir: &Path,
+    c: &Continuation,
+    sweep: Option<&[SweepPoint]>,
+    reduced: bool,
+) -> Result<()> {
     std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-    write_atomic(&dir.join("branch.csv"), &csv_text(&BRANCH_COLUMNS, &c.branch_rows())?)?;
+    write_atomic(
+        &dir.join("branch.csv"),
+        &csv_text(&BRANCH_COLUMNS, &c.branch_rows())?,
+    )?;
     let eq_rows: Vec<Vec<String>> = c
         .equilibrium
         .iter()
@@ -273,8 +291,11 @@ fn write_out(dir: &Path, c: &Continuation, sweep: Option<&[SweepPoint]>, reduced
     let tmp = dir.join("bifurcation-tmp");
     plots::save(&tmp, &panels, 2)?;
     for ext in ["svg", "png"] {
-        std::fs::rename(tmp.with_extension(ext), dir.join("bifurcation").with_extension(ext))
-            .with_context(|| format!("writing {}/bifurcation.{ext}", dir.display()))?;
+        std::fs::rename(
+            tmp.with_extension(ext),
+            dir.join("bifurcation").with_extension(ext),
+        )
+        .with_context(|| format!("writing {}/bifurcation.{ext}", dir.display()))?;
     }
     Ok(())
 }
@@ -326,13 +347,11 @@ fn figure(c: &Continuation, sweep: Option<&[SweepPoint]>, reduced: bool) -> Vec<
             let mut runs: Vec<(bool, Vec<(f64, f64)>)> = Vec::new();
             if s.start == "hopf" {
                 if let (Some(h), Some(first)) = (
-                    c.hopf
-                        .iter()
-                        .min_by(|a, b| {
-                            (a.speed_m_s - s.start_speed_m_s)
-                                .abs()
-                                .total_cmp(&(b.speed_m_s - s.start_speed_m_s).abs())
-                        }),
+                    c.hopf.iter().min_by(|a, b| {
+                        (a.speed_m_s - s.start_speed_m_s)
+                            .abs()
+                            .total_cmp(&(b.speed_m_s - s.start_speed_m_s).abs())
+                    }),
                     s.points.first(),
                 ) {
                     runs.push((first.stable, vec![(x(h.speed_m_s), 0.0)]));

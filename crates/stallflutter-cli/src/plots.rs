@@ -276,11 +276,11 @@ where
 }
 
 /// A filled diamond marker centred at pixel `(x, y)` (legend entries).
-fn diamond(
-    (x, y): (i32, i32),
-    c: RGBColor,
-) -> Polygon<(i32, i32)> {
-    Polygon::new(vec![(x, y - 6), (x + 6, y), (x, y + 6), (x - 6, y)], c.filled())
+fn diamond((x, y): (i32, i32), c: RGBColor) -> Polygon<(i32, i32)> {
+    Polygon::new(
+        vec![(x, y - 6), (x + 6, y), (x, y + 6), (x - 6, y)],
+        c.filled(),
+    )
 }
 
 fn draw_all<DB: DrawingBackend>(

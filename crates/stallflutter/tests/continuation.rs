@@ -54,7 +54,10 @@ fn lee_price_wong_supercritical_hopf_and_stable_branch_equal_simulation() {
         let a = branch_amplitude_at(&c, u);
         let s = simulated_amplitude(&model, u);
         let e = (a - s) / s;
-        println!("U* {u}: continuation {a:.4} deg, simulation {s:.4} deg, {:+.4} %", 100.0 * e);
+        println!(
+            "U* {u}: continuation {a:.4} deg, simulation {s:.4} deg, {:+.4} %",
+            100.0 * e
+        );
         assert!(e.abs() < 0.01, "U* {u}: {a} vs {s}");
     }
     // Every point's trivial multiplier is 1 to 1e-6 (smooth model).
@@ -77,8 +80,14 @@ fn subcritical_hopf_folds_back_and_its_stable_branch_equals_simulation() {
     // ... to a fold inside [6.10, 6.15] (the down sweep keeps LCOs at 6.15, loses them at 6.10)
     assert_eq!(c.folds.len(), 1, "{:?}", c.folds);
     let f = &c.folds[0];
-    println!("fold at U* {:.5}, pitch amplitude {:.3} deg", f.reduced_velocity, f.pitch_amplitude_deg);
-    assert!(f.reduced_velocity > 6.10 && f.reduced_velocity < 6.15, "{f:?}");
+    println!(
+        "fold at U* {:.5}, pitch amplitude {:.3} deg",
+        f.reduced_velocity, f.pitch_amplitude_deg
+    );
+    assert!(
+        f.reduced_velocity > 6.10 && f.reduced_velocity < 6.15,
+        "{f:?}"
+    );
     assert!(f.smooth);
     // ... where it turns into the stable branch.
     let unstable_before: Vec<bool> = seg
@@ -105,11 +114,17 @@ fn paper_case_zero_preset_hopf_equals_flutter_speed_and_lco_equals_simulation() 
     assert_eq!(c.hopf.len(), 1, "{:?}", c.hopf);
     let h = &c.hopf[0];
     let e = (h.speed_m_s - uf).abs() / uf;
-    println!("Hopf {:.6} m/s, flutter {uf:.6} m/s ({e:.2e}), kind {}", h.speed_m_s, h.kind);
+    println!(
+        "Hopf {:.6} m/s, flutter {uf:.6} m/s ({e:.2e}), kind {}",
+        h.speed_m_s, h.kind
+    );
     assert!(e < 5e-3);
     let a = branch_amplitude_at(&c, 15.5);
     let s = simulated_amplitude(&model, 15.5);
-    println!("15.5 m/s: continuation {a:.4} deg, simulation {s:.4} deg, {:+.3} %", 100.0 * (a - s) / s);
+    println!(
+        "15.5 m/s: continuation {a:.4} deg, simulation {s:.4} deg, {:+.3} %",
+        100.0 * (a - s) / s
+    );
     assert!(((a - s) / s).abs() < 0.01, "{a} vs {s}");
 }
 
@@ -119,7 +134,10 @@ fn continuation_refuses_frequency_domain_aero_and_bad_options() {
     let opt = model.continuation_options(12.0, 17.0);
     let th = model.clone().with_aero(stallflutter::AeroKind::Theodorsen);
     let e = th.continuation(&opt).unwrap_err();
-    assert!(e.is_user_error() && e.to_string().contains("theodorsen"), "{e}");
+    assert!(
+        e.is_user_error() && e.to_string().contains("theodorsen"),
+        "{e}"
+    );
     for bad in [
         model.continuation_options(17.0, 12.0),
         model.continuation_options(-1.0, 12.0),

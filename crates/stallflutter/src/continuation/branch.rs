@@ -5,15 +5,17 @@
 //! `z_k + ds t_k` and the corrector solves periodicity + phase + `<t_k, z - z_k>_W = ds`
 //! (Keller's pseudo-arclength condition), so the branch passes folds. The weights `W` count the
 //! structural states, the period and the airspeed (each scaled), not the aerodynamic lag states.
-//! The step grows by 1.5 after an easy corrector (<= 3 iterations), shrinks by 0.6 after a hard
-//! one (>= 7) and is halved after a failure, within `[ds_min, ds_max]`.
+//! The step grows by 1.3 after an easy corrector (<= 4 iterations), shrinks by 0.6 after a hard
+//! one (>= 8) and is halved after a failure, within `[ds_min, ds_max]`; a branch stops after 40
+//! points in a row at less than 16 `ds_min` (stagnation in a region too rough for Newton).
 //!
-//! Between consecutive points the continuation compares: the sign of the airspeed component of
-//! the tangent (a fold), the number of real Floquet multipliers below -1 (period doubling), of
-//! complex pairs outside the unit circle (Neimark–Sacker), of real non-trivial multipliers
-//! above +1 without a fold (a branch point), and the number of located switches of the flow
-//! logic per period (grazing of a switching surface: a non-smooth bifurcation of this model).
-//! A change is located by bisection in arclength (10 halvings of the step).
+//! Between consecutive points the continuation compares the sign of the airspeed component of
+//! the tangent (a fold), the number of non-trivial Floquet multipliers outside the unit circle
+//! (without a fold: period doubling, Neimark–Sacker or a branch point, told apart by the
+//! multiplier that crosses: near -1, complex, near +1), and the number of located switches of
+//! the flow logic per period (grazing of a switching surface: a non-smooth bifurcation of this
+//! model, where the multipliers may jump). A change is located by bisection in arclength (10
+//! halvings of the step).
 
 use super::flow::Track;
 use super::shooting::{multipliers, tangent, wdot, Shooting, SolveError, Solved};
@@ -28,12 +30,11 @@ pub(crate) struct Point {
     pub triv: usize,
 }
 
-/// Counts of multipliers and switches compared between points.
+/// What is compared between consecutive points: the number of non-trivial multipliers
+/// outside the unit circle and the number of located switches per period.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) struct Census {
-    pub real_below_minus_one: usize,
-    pub complex_outside: usize,
-    pub real_above_one: usize,
+    pub outside: usize,
     pub switches: usize,
 }
 
@@ -71,36 +72,37 @@ impl Point {
     }
 
     pub fn census(&self) -> Census {
-        let mut c = Census {
-            real_below_minus_one: 0,
-            complex_outside: 0,
-            real_above_one: 0,
+        Census {
+            outside: self
+                .mults
+                .iter()
+                .enumerate()
+                .filter(|(i, m)| *i != self.triv && m.norm() > 1.0)
+                .count(),
             switches: self.solved.end.events,
-        };
-        for (i, m) in self.mults.iter().enumerate() {
-            if i == self.triv {
-                continue;
-            }
-            let real = m.im.abs() <= 1e-12 * (1.0 + m.norm());
-            if real && m.re < -1.0 {
-                c.real_below_minus_one += 1;
-            } else if real && m.re > 1.0 {
-                c.real_above_one += 1;
-            } else if !real && m.norm() > 1.0 {
-                c.complex_outside += 1;
-            }
         }
-        c
+    }
+
+    /// The non-trivial multiplier nearest the unit circle.
+    pub fn critical(&self) -> Complex<f64> {
+        self.mults
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| *i != self.triv)
+            .map(|(_, m)| *m)
+            .min_by(|a, b| (a.norm() - 1.0).abs().total_cmp(&(b.norm() - 1.0).abs()))
+            .unwrap_or(Complex::new(0.0, 0.0))
     }
 }
 
 /// A change found between two points.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum Change {
+    /// The airspeed component of the tangent changes sign.
     Fold,
-    PeriodDoubling,
-    NeimarkSacker,
-    BranchPoint,
+    /// The number of multipliers outside the unit circle changes without a fold.
+    Stability,
+    /// The number of switches per period changes.
     Grazing,
 }
 
@@ -111,7 +113,8 @@ pub(crate) fn make_point(
     w: &DVector<f64>,
     orient: &DVector<f64>,
 ) -> Result<Point, SolveError> {
-    let t = tangent(&solved.jac, w, orient).map_err(|e| SolveError::NoConvergence(e.to_string()))?;
+    let t =
+        tangent(&solved.jac, w, orient).map_err(|e| SolveError::NoConvergence(e.to_string()))?;
     let (mults, triv) = multipliers(&solved.jac, sh.n);
     Ok(Point {
         solved,
@@ -133,7 +136,14 @@ pub(crate) fn step_from(
     let z0 = &p.solved.z + &p.tangent * ds;
     let a = p.tangent.component_mul(w);
     let b = a.dot(&p.solved.z) + ds;
-    let solved = sh.solve(&z0, &p.solved.mode, (&a, b), Some(&p.solved.jac), max_iter, tol)?;
+    let solved = sh.solve(
+        &z0,
+        &p.solved.mode,
+        (&a, b),
+        Some(&p.solved.jac),
+        max_iter,
+        tol,
+    )?;
     make_point(sh, solved, w, &p.tangent)
 }
 
@@ -158,12 +168,18 @@ pub(crate) fn at_speed(
     };
     let mut a = DVector::zeros(n + 2);
     a[n + 1] = 1.0;
-    let solved = sh.solve(&z0, &p.solved.mode, (&a, zu), Some(&p.solved.jac), max_iter, tol)?;
+    let solved = sh.solve(
+        &z0,
+        &p.solved.mode,
+        (&a, zu),
+        Some(&p.solved.jac),
+        max_iter,
+        tol,
+    )?;
     make_point(sh, solved, w, &p.tangent)
 }
 
-/// What changed between `a` and `b` (in the order fold, branch point, period doubling,
-/// Neimark–Sacker, grazing).
+/// What changed between `a` and `b`.
 pub(crate) fn changes(sh: &Shooting<'_>, a: &Point, b: &Point) -> Vec<Change> {
     let n = sh.n;
     let mut out = Vec::new();
@@ -171,14 +187,8 @@ pub(crate) fn changes(sh: &Shooting<'_>, a: &Point, b: &Point) -> Vec<Change> {
     let (ca, cb) = (a.census(), b.census());
     if fold {
         out.push(Change::Fold);
-    } else if ca.real_above_one != cb.real_above_one {
-        out.push(Change::BranchPoint);
-    }
-    if ca.real_below_minus_one != cb.real_below_minus_one {
-        out.push(Change::PeriodDoubling);
-    }
-    if ca.complex_outside != cb.complex_outside {
-        out.push(Change::NeimarkSacker);
+    } else if ca.outside != cb.outside {
+        out.push(Change::Stability);
     }
     if ca.switches != cb.switches {
         out.push(Change::Grazing);
@@ -192,9 +202,7 @@ fn same_side(sh: &Shooting<'_>, change: Change, a: &Point, q: &Point) -> bool {
     let (ca, cq) = (a.census(), q.census());
     match change {
         Change::Fold => a.tangent[n + 1] * q.tangent[n + 1] > 0.0,
-        Change::BranchPoint => ca.real_above_one == cq.real_above_one,
-        Change::PeriodDoubling => ca.real_below_minus_one == cq.real_below_minus_one,
-        Change::NeimarkSacker => ca.complex_outside == cq.complex_outside,
+        Change::Stability => ca.outside == cq.outside,
         Change::Grazing => ca.switches == cq.switches,
     }
 }

@@ -168,7 +168,15 @@ fn hermite1(p0: f64, d0: f64, p1: f64, d1: f64, s: f64) -> f64 {
 
 /// Cubic Hermite interpolant of a step at fraction `s`.
 #[inline]
-fn hermite(n: usize, ya: &StateVec, fa: &StateVec, yb: &StateVec, fb: &StateVec, len: f64, s: f64) -> StateVec {
+fn hermite(
+    n: usize,
+    ya: &StateVec,
+    fa: &StateVec,
+    yb: &StateVec,
+    fb: &StateVec,
+    len: f64,
+    s: f64,
+) -> StateVec {
     let mut y = [0.0; MAX_STATES];
     for i in 0..n {
         y[i] = hermite1(ya[i], len * fa[i], yb[i], len * fb[i], s);
@@ -274,7 +282,9 @@ pub(crate) fn flow(
             .update_mode(&y_old[N_STRUCT..], &ev.input, &mut mnew, h);
         let sig0 = signature(alpha10, &mode);
         if sig0.is_none() || signature(alpha10, &mnew) == sig0 {
-            if let Some(end) = crossing(sys, section, t, &y, &f, &n1, &y_old, &f_old, &mode, h, &mut track, events) {
+            if let Some(end) = crossing(
+                sys, section, t, &y, &f, &n1, &y_old, &f_old, &mode, h, &mut track, events,
+            ) {
                 return Ok(end);
             }
             track.segment(&y, &f, &y_old, &f_old, h);
@@ -324,7 +334,9 @@ pub(crate) fn flow(
         let mut m_end = m_ev;
         sys.aero
             .update_mode(&y1[N_STRUCT..], &ev1.input, &mut m_end, rest);
-        if let Some(end) = crossing(sys, section, t, &y, &f, &n1, &y1, &f1, &mode, h, &mut track, events) {
+        if let Some(end) = crossing(
+            sys, section, t, &y, &f, &n1, &y1, &f1, &mode, h, &mut track, events,
+        ) {
             return Ok(end);
         }
         track.segment(&y, &f, &y1, &f1, h);

@@ -9,10 +9,10 @@
 //! finite-difference Jacobian, measured in `docs/continuation.md`). The critical eigenvector,
 //! needed to start the periodic branch, comes from complex inverse iteration.
 
+use crate::aero::AnyAero;
 use crate::aero::{AnyMode, Branch};
 use crate::stability::{eigenvalues, equilibrium, jacobian, modes_of};
 use crate::system::{StateVec, System};
-use crate::aero::AnyAero;
 use crate::{Error, Model, Result};
 use nalgebra::{Complex, DMatrix, DVector};
 
@@ -33,7 +33,10 @@ pub(crate) struct EqPoint {
 }
 
 /// The linearisation at the equilibrium of `sys` near `guess`.
-pub(crate) fn eq_point(sys: &System<AnyAero>, guess: Option<&StateVec>) -> Result<(EqPoint, DMatrix<f64>)> {
+pub(crate) fn eq_point(
+    sys: &System<AnyAero>,
+    guess: Option<&StateVec>,
+) -> Result<(EqPoint, DMatrix<f64>)> {
     let eq = equilibrium(sys, guess)?;
     let j = jacobian(sys, &eq.state, &eq.mode, Branch::First);
     let ev = eigenvalues(&j);
@@ -134,7 +137,12 @@ pub(crate) fn eigenvector(j: &DMatrix<f64>, lambda: Complex<f64>) -> Result<Vec<
     let n = j.nrows();
     let shift = lambda * Complex::new(1.0 + 1e-9, 1e-9);
     let a = DMatrix::from_fn(n, n, |r, c| {
-        Complex::new(j[(r, c)], 0.0) - if r == c { shift } else { Complex::new(0.0, 0.0) }
+        Complex::new(j[(r, c)], 0.0)
+            - if r == c {
+                shift
+            } else {
+                Complex::new(0.0, 0.0)
+            }
     });
     let lu = a.lu();
     let mut v = DVector::from_element(n, Complex::new(1.0, 0.3));
@@ -144,7 +152,9 @@ pub(crate) fn eigenvector(j: &DMatrix<f64>, lambda: Complex<f64>) -> Result<Vec<
             .ok_or_else(|| Error::Numerical("Hopf eigenvector: singular matrix".into()))?;
         let nrm = w.iter().map(|c| c.norm_sqr()).sum::<f64>().sqrt();
         if !(nrm.is_finite() && nrm > 0.0) {
-            return Err(Error::Numerical("Hopf eigenvector: inverse iteration failed".into()));
+            return Err(Error::Numerical(
+                "Hopf eigenvector: inverse iteration failed".into(),
+            ));
         }
         v = w / Complex::new(nrm, 0.0);
     }

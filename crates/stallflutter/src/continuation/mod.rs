@@ -136,9 +136,10 @@ pub struct HopfPoint {
     pub reduced_velocity: f64,
     /// Frequency of the critical pair (Hz).
     pub frequency_hz: f64,
-    /// `supercritical` (a stable cycle emerges on the unstable side of the equilibrium),
-    /// `subcritical` (an unstable cycle emerges on the stable side), `degenerate` (no
-    /// measurable amplitude dependence) or `undetermined` (the small cycles did not converge).
+    /// `supercritical` (the emerging cycle is stable: it lies on the side where the
+    /// equilibrium is unstable), `subcritical` (it is unstable, on the stable side),
+    /// `degenerate` (no measurable amplitude dependence) or `undetermined` (the small cycles
+    /// did not converge).
     pub kind: &'static str,
     /// `+1` if the equilibrium loses stability with increasing airspeed, `-1` if it regains it.
     pub direction: f64,
@@ -150,6 +151,8 @@ pub struct HopfPoint {
     pub bracket_m_s: f64,
     /// Non-smooth features of the model at the equilibrium.
     pub nonsmooth: Vec<String>,
+    /// Remarks on the classification (empty if the two tests agree).
+    pub note: String,
 }
 
 /// One point of a periodic branch.
@@ -247,8 +250,11 @@ pub struct Fold {
 /// A bifurcation other than a Hopf point or a fold.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct OtherBifurcation {
-    /// `period-doubling`, `neimark-sacker`, `branch-point`, `grazing` (of a periodic
-    /// branch) or `divergence` (a real eigenvalue of the equilibrium through zero).
+    /// `period-doubling`, `neimark-sacker`, `branch-point` (a multiplier crosses the unit
+    /// circle continuously at -1, as a complex pair, at +1 without a fold), `stability-jump`
+    /// (it jumps across at a switch of the model), `grazing` (the number of switches of the
+    /// flow logic per period changes: the orbit touches a switching surface) or `divergence`
+    /// (a real eigenvalue of the equilibrium through zero).
     pub kind: &'static str,
     /// Airspeed (m/s).
     pub speed_m_s: f64,
@@ -469,11 +475,18 @@ impl Continuation {
         for s in &self.segments {
             for w in s.points.windows(2) {
                 let (a, b) = (&w[0], &w[1]);
-                let (lo, hi) = if a.speed_m_s <= b.speed_m_s { (a, b) } else { (b, a) };
+                let (lo, hi) = if a.speed_m_s <= b.speed_m_s {
+                    (a, b)
+                } else {
+                    (b, a)
+                };
                 if a.stable && b.stable && lo.speed_m_s <= u && u <= hi.speed_m_s {
                     let d = hi.speed_m_s - lo.speed_m_s;
                     let f = if d > 0.0 { (u - lo.speed_m_s) / d } else { 0.0 };
-                    return Some(lo.pitch_amplitude_deg + f * (hi.pitch_amplitude_deg - lo.pitch_amplitude_deg));
+                    return Some(
+                        lo.pitch_amplitude_deg
+                            + f * (hi.pitch_amplitude_deg - lo.pitch_amplitude_deg),
+                    );
                 }
             }
         }
@@ -518,7 +531,10 @@ impl ContinuationOptions {
             ));
         }
         if !(self.dt_s.is_finite() && self.dt_s > 0.0) {
-            return Err(Error::invalid("dt_s", format!("must be > 0 s, got {}", self.dt_s)));
+            return Err(Error::invalid(
+                "dt_s",
+                format!("must be > 0 s, got {}", self.dt_s),
+            ));
         }
         let st = [self.initial_step, self.min_step, self.max_step];
         if !(st.iter().all(|v| v.is_finite() && *v > 0.0)
@@ -567,7 +583,10 @@ impl ContinuationOptions {
             ));
         }
         if self.probe_speeds_m_s.len() > 10_000
-            || self.probe_speeds_m_s.iter().any(|p| !(p.is_finite() && *p > 0.0))
+            || self
+                .probe_speeds_m_s
+                .iter()
+                .any(|p| !(p.is_finite() && *p > 0.0))
         {
             return Err(Error::invalid(
                 "probe_speeds_m_s",
@@ -702,9 +721,10 @@ impl Model {
                     speed_m_s: u,
                     reduced_velocity: u / bw,
                     segment: None,
-                    note: "a real eigenvalue of the equilibrium crosses zero (linear interpolation \
+                    note:
+                        "a real eigenvalue of the equilibrium crosses zero (linear interpolation \
                            on the equilibrium grid)"
-                        .into(),
+                            .into(),
                 });
             }
         }
@@ -721,6 +741,7 @@ impl Model {
                 amplitude_exponent: None,
                 bracket_m_s: h.bracket_m_s,
                 nonsmooth: h.point.nonsmooth.clone(),
+                note: String::new(),
             };
             let follow = !connected[k] && !matches!(opt.start, Start::Simulation { .. });
             if let Some(u_end) = run.from_hopf(h, &mut rec, follow) {
@@ -746,7 +767,9 @@ impl Model {
                         .iter()
                         .any(|p| p.stable && (p.speed_m_s - hi).abs() <= 1e-9 * hi)
                 });
-                if !covered {
+                let spent = run.points >= opt.max_points
+                    || run.segments.iter().any(|s| s.stop == StopReason::WorkLimit);
+                if !covered && !spent {
                     // Is there an attractor at the upper end that no branch has found?
                     run.from_simulation_if_new(hi)?;
                 }
@@ -784,7 +807,10 @@ impl Model {
                         .growth
                         .is_finite()
                         .then_some(p.omega / (2.0 * std::f64::consts::PI)),
-                    leading_real_eigenvalue_per_s: p.leading_real.is_finite().then_some(p.leading_real),
+                    leading_real_eigenvalue_per_s: p
+                        .leading_real
+                        .is_finite()
+                        .then_some(p.leading_real),
                     stable: p.growth < 0.0 && p.leading_real < 0.0,
                 })
                 .collect(),
@@ -798,7 +824,15 @@ impl Model {
 }
 
 impl<'m> Run<'m> {
-    fn shooting(&self, n: usize, period: f64, speed: f64, section: f64, scale: Vec<f64>, alpha10: f64) -> Shooting<'m> {
+    fn shooting(
+        &self,
+        n: usize,
+        period: f64,
+        speed: f64,
+        section: f64,
+        scale: Vec<f64>,
+        alpha10: f64,
+    ) -> Shooting<'m> {
         let mut s = scale;
         s.push(period);
         s.push(speed);
@@ -915,13 +949,29 @@ impl<'m> Run<'m> {
         } else {
             None
         };
+        // Supercritical: the emerging cycle is stable (it then lies on the side where the
+        // equilibrium is unstable). Where the equilibrium sits on a kink of the model the
+        // cycles need not emerge at the eigenvalue crossing; the side test is then reported.
+        let stable = first[0].max_modulus() < 1.0;
+        let side_super = d1.signum() == h.direction;
         rec.kind = if d1.abs() < 1e-9 * h.speed {
             "degenerate"
-        } else if d1.signum() == h.direction {
+        } else if stable {
             "supercritical"
         } else {
             "subcritical"
         };
+        if d1.abs() >= 1e-9 * h.speed && stable != side_super {
+            rec.note =
+                format!(
+                "non-smooth Hopf point: the small cycles emerge at {:.6} m/s ({}), on the side \
+                 where the eigenvalues of the equilibrium say it is {} (the equilibrium sits on \
+                 a kink of the model)",
+                first[0].speed(&sh),
+                if stable { "stable" } else { "unstable" },
+                if side_super == stable { "unstable" } else { "stable" }
+            );
+        }
         if !follow {
             self.flows += sh.flows.get();
             return None;
@@ -992,7 +1042,8 @@ impl<'m> Run<'m> {
         {
             let mut f = [0.0; MAX_STATES];
             let ev = sys.rhs(&y, &mode, crate::aero::Branch::AsWritten, &mut f);
-            sys.aero.update_mode(&y[N_STRUCT..], &ev.input, &mut mode, 0.0);
+            sys.aero
+                .update_mode(&y[N_STRUCT..], &ev.input, &mut mode, 0.0);
         }
         let dt = self.opt.dt_s;
         let total = self.opt.settle_duration_s;
@@ -1073,11 +1124,25 @@ impl<'m> Run<'m> {
         let n = sys.n_states();
         let w = weights(n);
         for dir in [-1.0, 1.0] {
-            let sh = self.shooting(n, period, u, c, Shooting::state_scales(&sys), static_alpha1(&sys));
+            let sh = self.shooting(
+                n,
+                period,
+                u,
+                c,
+                Shooting::state_scales(&sys),
+                static_alpha1(&sys),
+            );
             let z0 = sh.pack(&y, period, u);
             let mut a = DVector::zeros(n + 2);
             a[n + 1] = 1.0;
-            let res = sh.solve(&z0, &mode, (&a, 1.0), None, self.opt.max_newton_iterations, self.opt.tolerance);
+            let res = sh.solve(
+                &z0,
+                &mode,
+                (&a, 1.0),
+                None,
+                self.opt.max_newton_iterations,
+                self.opt.tolerance,
+            );
             let mut orient = DVector::zeros(n + 2);
             orient[n + 1] = dir;
             let p = res.and_then(|s| make_point(&sh, s, &w, &orient));
@@ -1138,9 +1203,13 @@ impl<'m> Run<'m> {
         let mut cur = p;
         let mut ds = opt.initial_step;
         let mut skip_probe = false;
+        let mut crawl = 0usize;
         let (stop, note) = loop {
             if self.points >= opt.max_points {
-                break (StopReason::WorkLimit, format!("{} points computed", opt.max_points));
+                break (
+                    StopReason::WorkLimit,
+                    format!("{} points computed", opt.max_points),
+                );
             }
             let n1 = n + 1;
             let zu = cur.solved.z[n1];
@@ -1217,7 +1286,17 @@ impl<'m> Run<'m> {
             // Bifurcations between cur and q.
             let s_q = shooting::wdot(&cur.tangent, &(&q.solved.z - &cur.solved.z), &w);
             for ch in changes(&sh, &cur, &q) {
-                let (pa, pb) = locate(&sh, ch, &cur, &q, s_q, &w, opt.max_newton_iterations, opt.tolerance, 10);
+                let (pa, pb) = locate(
+                    &sh,
+                    ch,
+                    &cur,
+                    &q,
+                    s_q,
+                    &w,
+                    opt.max_newton_iterations,
+                    opt.tolerance,
+                    10,
+                );
                 let oa = self.orbit_point(&sh, &pa);
                 let ob = self.orbit_point(&sh, &pb);
                 let u = 0.5 * (oa.speed_m_s + ob.speed_m_s);
@@ -1237,30 +1316,69 @@ impl<'m> Run<'m> {
                                 oa.speed_m_s.min(ob.speed_m_s)
                             },
                             reduced_velocity: u / bw,
-                            pitch_amplitude_deg: 0.5 * (oa.pitch_amplitude_deg + ob.pitch_amplitude_deg),
+                            pitch_amplitude_deg: 0.5
+                                * (oa.pitch_amplitude_deg + ob.pitch_amplitude_deg),
                             segment: seg_index,
                             smooth: near1(&pa) && near1(&pb),
                         })
                     }
-                    other => {
-                        let (kind, note) = match other {
-                            Change::PeriodDoubling => ("period-doubling", "a real multiplier crosses -1".to_string()),
-                            Change::NeimarkSacker => ("neimark-sacker", "a complex pair crosses the unit circle".to_string()),
-                            Change::BranchPoint => ("branch-point", "a real multiplier crosses +1 without a fold".to_string()),
-                            _ => (
-                                "grazing",
+                    Change::Stability => {
+                        // The multiplier that crosses: nearest the unit circle on either side.
+                        let (ma, mb) = (pa.critical(), pb.critical());
+                        let m = if (ma.norm() - 1.0).abs() < (mb.norm() - 1.0).abs() {
+                            ma
+                        } else {
+                            mb
+                        };
+                        let gap = (ma.norm() - 1.0).abs().max((mb.norm() - 1.0).abs());
+                        let real = m.im.abs() <= 1e-9 * (1.0 + m.norm());
+                        let (kind, what) = if gap > 0.02 {
+                            (
+                                "stability-jump",
                                 format!(
-                                    "switches of the flow logic per period: {} -> {}",
-                                    pa.solved.end.events, pb.solved.end.events
+                                    "a multiplier jumps across the unit circle (modulus {:.4} -> \
+                                     {:.4}) at a switch of the model",
+                                    ma.norm(),
+                                    mb.norm()
                                 ),
-                            ),
+                            )
+                        } else if !real {
+                            (
+                                "neimark-sacker",
+                                format!("the pair {m:.4} crosses the unit circle"),
+                            )
+                        } else if m.re < 0.0 {
+                            (
+                                "period-doubling",
+                                format!("a real multiplier crosses -1 ({:.4})", m.re),
+                            )
+                        } else {
+                            (
+                                "branch-point",
+                                format!(
+                                    "a real multiplier crosses +1 without a fold ({:.4})",
+                                    m.re
+                                ),
+                            )
                         };
                         self.other.push(OtherBifurcation {
                             kind,
                             speed_m_s: u,
                             reduced_velocity: u / bw,
                             segment: Some(seg_index),
-                            note,
+                            note: what,
+                        });
+                    }
+                    Change::Grazing => {
+                        self.other.push(OtherBifurcation {
+                            kind: "grazing",
+                            speed_m_s: u,
+                            reduced_velocity: u / bw,
+                            segment: Some(seg_index),
+                            note: format!(
+                                "switches of the flow logic per period: {} -> {}",
+                                pa.solved.end.events, pb.solved.end.events
+                            ),
                         });
                     }
                 }
@@ -1295,13 +1413,31 @@ impl<'m> Run<'m> {
             if (h_now - opt.dt_s).abs() > 0.3 * opt.dt_s {
                 sh.steps.set(((period / opt.dt_s).round() as usize).max(16));
             }
-            ds = if it <= 3 {
-                (1.5 * ds).min(opt.max_step)
-            } else if it >= 7 {
+            ds = if it <= 4 {
+                (1.3 * ds).min(opt.max_step)
+            } else if it >= 8 {
                 (0.6 * ds).max(opt.min_step)
             } else {
                 ds
             };
+            // Stagnation: many points in a row at a step near the smallest (a region where
+            // the flow map is too rough for the corrector).
+            crawl = if ds < 16.0 * opt.min_step {
+                crawl + 1
+            } else {
+                0
+            };
+            if crawl >= 40 {
+                break (
+                    StopReason::NotConverged,
+                    format!(
+                        "stagnation: 40 points in a row with an arclength step below {:.1e} near \
+                         {:.4} m/s",
+                        16.0 * opt.min_step,
+                        cur.speed(&sh)
+                    ),
+                );
+            }
         };
         self.flows += sh.flows.get();
         Segment {
@@ -1336,7 +1472,14 @@ pub(crate) fn settled_orbit<'m>(
     let (y, mode, period, c, _) = run.settle(u).unwrap().expect("a cycle");
     let sys = model.system(u, opt.preset_deg).unwrap();
     let n = sys.n_states();
-    let sh = run.shooting(n, period, u, c, Shooting::state_scales(&sys), static_alpha1(&sys));
+    let sh = run.shooting(
+        n,
+        period,
+        u,
+        c,
+        Shooting::state_scales(&sys),
+        static_alpha1(&sys),
+    );
     let z0 = sh.pack(&y, period, u);
     let mut a = DVector::zeros(n + 2);
     a[n + 1] = 1.0;

@@ -233,9 +233,8 @@ impl<'a> Shooting<'a> {
             None => self.jacobian(&z, &mode, &r)?,
         };
         let mut fresh = j0.is_none();
-        let norm = |r: &DVector<f64>, z: &DVector<f64>| -> f64 {
-            r.amax().max((a.dot(z) - b).abs())
-        };
+        let norm =
+            |r: &DVector<f64>, z: &DVector<f64>| -> f64 { r.amax().max((a.dot(z) - b).abs()) };
         let mut res = norm(&r, &z);
         let mut iterations = 0;
         let mut last_step = f64::INFINITY;
@@ -326,7 +325,6 @@ impl<'a> Shooting<'a> {
     }
 }
 
-
 /// Floquet multipliers of a solved orbit: eigenvalues of the monodromy matrix (the state
 /// block of the Jacobian plus the identity), with the index of the trivial one (closest to 1).
 pub(crate) fn multipliers(jac: &DMatrix<f64>, n: usize) -> (Vec<Complex<f64>>, usize) {
@@ -379,10 +377,18 @@ pub(crate) fn tangent(
 
 /// Weighted 2-norm.
 pub(crate) fn wnorm(v: &DVector<f64>, w: &DVector<f64>) -> f64 {
-    v.iter().zip(w.iter()).map(|(a, b)| b * a * a).sum::<f64>().sqrt()
+    v.iter()
+        .zip(w.iter())
+        .map(|(a, b)| b * a * a)
+        .sum::<f64>()
+        .sqrt()
 }
 
 /// Weighted inner product.
 pub(crate) fn wdot(u: &DVector<f64>, v: &DVector<f64>, w: &DVector<f64>) -> f64 {
-    u.iter().zip(v.iter()).zip(w.iter()).map(|((a, b), c)| a * b * c).sum()
+    u.iter()
+        .zip(v.iter())
+        .zip(w.iter())
+        .map(|((a, b), c)| a * b * c)
+        .sum()
 }

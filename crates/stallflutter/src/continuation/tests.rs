@@ -16,7 +16,10 @@ fn paper() -> Model {
 }
 
 fn lpw() -> Model {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../cases/lee-price-wong-1999.toml");
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../cases/lee-price-wong-1999.toml"
+    );
     let text = std::fs::read_to_string(path).unwrap();
     Model::new(&Case::from_toml_str(&text).unwrap()).unwrap()
 }
@@ -27,7 +30,8 @@ fn monodromy(sh: &Shooting<'_>, p: &Point) -> DMatrix<f64> {
     let mut m = DMatrix::zeros(n, n);
     for r in 0..n {
         for c in 0..n {
-            m[(r, c)] = p.solved.jac[(r, c)] * sh.scale[r] / sh.scale[c] + if r == c { 1.0 } else { 0.0 };
+            m[(r, c)] =
+                p.solved.jac[(r, c)] * sh.scale[r] / sh.scale[c] + if r == c { 1.0 } else { 0.0 };
         }
     }
     m
@@ -40,7 +44,9 @@ fn dominant(sh: &Shooting<'_>, p: &Point) -> (Complex<f64>, StateVec) {
     let k = (0..mu.len()).find(|&i| i != triv).unwrap();
     let v = eigenvector(&m, mu[k]).unwrap();
     let mut y = [0.0; MAX_STATES];
-    let nrm = (0..N_STRUCT).map(|i| v[i].re.abs() / sh.scale[i]).fold(0.0, f64::max);
+    let nrm = (0..N_STRUCT)
+        .map(|i| v[i].re.abs() / sh.scale[i])
+        .fold(0.0, f64::max);
     for i in 0..sh.n {
         y[i] = v[i].re / nrm;
     }
@@ -48,7 +54,13 @@ fn dominant(sh: &Shooting<'_>, p: &Point) -> (Complex<f64>, StateVec) {
 }
 
 /// Brute-force end state after one period with the library's simulation at `dt / refine`.
-fn brute_period(model: &Model, sh: &Shooting<'_>, p: &Point, y0: &StateVec, refine: usize) -> StateVec {
+fn brute_period(
+    model: &Model,
+    sh: &Shooting<'_>,
+    p: &Point,
+    y0: &StateVec,
+    refine: usize,
+) -> StateVec {
     let (_, period, u) = sh.unpack(&p.solved.z);
     let sys = model.system(u, 0.0).unwrap();
     let steps = sh.steps.get() * refine;
@@ -63,7 +75,14 @@ fn brute_period(model: &Model, sh: &Shooting<'_>, p: &Point, y0: &StateVec, refi
 
 /// Relative error of the monodromy action on `v` against a brute-force secant with
 /// amplitude `eps` at step `dt / refine` (slow states, scaled).
-fn action_error(model: &Model, sh: &Shooting<'_>, p: &Point, v: &StateVec, eps: f64, refine: usize) -> f64 {
+fn action_error(
+    model: &Model,
+    sh: &Shooting<'_>,
+    p: &Point,
+    v: &StateVec,
+    eps: f64,
+    refine: usize,
+) -> f64 {
     let n = sh.n;
     let (y0, _, _) = sh.unpack(&p.solved.z);
     let m = monodromy(sh, p);
@@ -91,7 +110,10 @@ fn trivial_multiplier_is_one_to_the_measured_accuracy() {
     let m = lpw();
     let opt = m.continuation_options(6.0, 8.0);
     let (_, p) = settled_orbit(&m, &opt, 7.0);
-    println!("LPW U* 7.0: trivial multiplier error {:.2e}", p.trivial_error());
+    println!(
+        "LPW U* 7.0: trivial multiplier error {:.2e}",
+        p.trivial_error()
+    );
     assert!(p.trivial_error() < 1e-6);
     let m = paper();
     for (u, tol) in [(14.2, 1e-5), (15.5, 3e-3)] {
@@ -105,7 +127,10 @@ fn trivial_multiplier_is_one_to_the_measured_accuracy() {
         assert!(p.trivial_error() < tol);
         opt.dt_s = 5e-4;
         let (_, p) = settled_orbit(&m, &opt, u);
-        println!("paper {u} m/s, dt 0.5 ms: trivial multiplier error {:.2e}", p.trivial_error());
+        println!(
+            "paper {u} m/s, dt 0.5 ms: trivial multiplier error {:.2e}",
+            p.trivial_error()
+        );
     }
 }
 
@@ -120,7 +145,12 @@ fn forward_and_central_differences_agree() {
     let jc = sh.jacobian(&p.solved.z, &p.solved.mode, &r0).unwrap();
     let d = (&jc - &p.solved.jac).amax() / jc.amax();
     let (mc, tc) = multipliers(&jc, sh.n);
-    let dm = (mc.iter().enumerate().filter(|(i, _)| *i != tc).map(|(_, v)| v.norm()).fold(0.0, f64::max)
+    let dm = (mc
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| *i != tc)
+        .map(|(_, v)| v.norm())
+        .fold(0.0, f64::max)
         - p.max_modulus())
     .abs();
     println!("paper 15.5 m/s: forward (1e-7) vs central (1e-5) Jacobian: max rel. difference {d:.2e}, max modulus difference {dm:.2e}");
@@ -199,7 +229,10 @@ fn the_located_flow_map_is_continuous_where_the_step_boundary_map_jumps() {
          {cl:.2e}, step-boundary switches {cb:.2e}"
     );
     assert!(cl < 0.1 * slope.abs(), "located map not smooth: {cl}");
-    assert!(cb > 100.0 * cl, "the step-boundary map was expected to jump");
+    assert!(
+        cb > 100.0 * cl,
+        "the step-boundary map was expected to jump"
+    );
 }
 
 #[test]
@@ -232,7 +265,11 @@ fn dominant_multiplier_equals_the_decay_of_a_simulated_perturbation() {
         };
         let a = simulate_from(&sys, &opt, y0, p.solved.mode).final_state;
         let b = simulate_from(&sys, &opt, yp, p.solved.mode).final_state;
-        dev.push((0..N_STRUCT).map(|i| ((b[i] - a[i]) / sh.scale[i]).abs()).fold(0.0, f64::max));
+        dev.push(
+            (0..N_STRUCT)
+                .map(|i| ((b[i] - a[i]) / sh.scale[i]).abs())
+                .fold(0.0, f64::max),
+        );
     }
     let ratio = (dev[3] / dev[0]).powf(1.0 / 3.0);
     println!(
