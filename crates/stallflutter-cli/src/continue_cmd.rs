@@ -6,7 +6,9 @@ use crate::plots::{self, Line, Mark, Panel, Series};
 use crate::{check_preset, model, user, Common};
 use anyhow::{Context, Result};
 use clap::Args;
-use stallflutter::continuation::{Continuation, ContinuationRecord, Start, BRANCH_COLUMNS};
+use stallflutter::continuation::{
+    Continuation, ContinuationRecord, Start, StopReason, BRANCH_COLUMNS,
+};
 use stallflutter::sweep::{speed_range, BranchKind, SweepOptions, SweepPoint};
 use std::path::{Path, PathBuf};
 
@@ -145,6 +147,18 @@ pub fn run(a: ContinueArgs) -> Result<()> {
         write_out(dir, &c, sweep.as_deref(), reduced)?;
     }
     if a.common.json {
+        // The record's shape is fixed; branches that ended early are noted on stderr.
+        for (k, s) in c.segments.iter().enumerate() {
+            if !matches!(s.stop, StopReason::RangeEnd | StopReason::Equilibrium) {
+                eprintln!(
+                    "note: branch {k} (from the {} at {:.4} m/s) ended: {} ({})",
+                    s.start,
+                    s.start_speed_m_s,
+                    s.stop.as_str(),
+                    s.stop_note
+                );
+            }
+        }
         println!("{}", serde_json::to_string_pretty(&record)?);
         return Ok(());
     }
@@ -193,6 +207,7 @@ fn print_tables(c: &Continuation, r: &ContinuationRecord) {
     for o in &c.other_bifurcations {
         println!("{}: U = {:.6} m/s ({})", o.kind, o.speed_m_s, o.note);
     }
+    println!("onset: {}", c.onset().sentence);
     for (k, s) in c.segments.iter().enumerate() {
         println!(
             "branch {k} from the {} at {:.4} m/s: {} points, ended: {}{}",

@@ -103,13 +103,31 @@ pub(crate) struct Track {
     pub pitch: [f64; 2],
     /// Minimum / maximum plunge `hb`.
     pub plunge: [f64; 2],
+    /// Minimum / maximum angle of attack (rad), at the step ends.
+    pub alpha: [f64; 2],
+    /// Largest `|Cn'|` (the BL vortex-onset variable, `x9`), at the step ends; 0 without BL.
+    pub cn_prime: f64,
 }
 
 impl Track {
-    fn new(y: &StateVec) -> Self {
-        Self {
+    fn new(sys: &Sys, y: &StateVec) -> Self {
+        let mut t = Self {
             pitch: [y[1], y[1]],
             plunge: [y[0], y[0]],
+            alpha: [f64::INFINITY, f64::NEG_INFINITY],
+            cn_prime: 0.0,
+        };
+        t.point(sys, y);
+        t
+    }
+
+    /// Include the angle of attack and `|Cn'|` at `y`.
+    fn point(&mut self, sys: &Sys, y: &StateVec) {
+        let (a, _) = sys.kinematics(y);
+        self.alpha[0] = self.alpha[0].min(a);
+        self.alpha[1] = self.alpha[1].max(a);
+        if sys.aero.as_bl().is_some_and(|bl| bl.n_states() == 12) {
+            self.cn_prime = self.cn_prime.max(y[N_STRUCT + 8].abs());
         }
     }
 
@@ -258,7 +276,7 @@ pub(crate) fn flow(
     let mut l = stiff(sys, &mode);
     let mut f = [0.0; MAX_STATES];
     full_rhs(sys, &y, &mode, &mut f);
-    let mut track = Track::new(&y);
+    let mut track = Track::new(sys, &y);
     let mut events = 0usize;
     for k in 0..nsteps {
         let t = k as f64 * h;
@@ -288,6 +306,7 @@ pub(crate) fn flow(
                 return Ok(end);
             }
             track.segment(&y, &f, &y_old, &f_old, h);
+            track.point(sys, &y_old);
             y = y_old;
             f = f_old;
             mode = mnew;
@@ -340,6 +359,7 @@ pub(crate) fn flow(
             return Ok(end);
         }
         track.segment(&y, &f, &y1, &f1, h);
+        track.point(sys, &y1);
         y = y1;
         mode = m_end;
         main.set_mode(&mode);
@@ -388,6 +408,7 @@ fn crossing(
     let mut fc = [0.0; MAX_STATES];
     full_rhs(sys, &yc, &sys.aero.advance(mode, lc), &mut fc);
     track.segment(ya, fa, &yc, &fc, lc);
+    track.point(sys, &yc);
     Some(FlowEnd {
         y: yc,
         mode: mc,

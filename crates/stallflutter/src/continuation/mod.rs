@@ -6,17 +6,17 @@
 //!
 //! * *Equilibrium branch.* The static equilibrium on a grid of airspeeds with its critical
 //!   eigenvalues; Hopf points are sign changes of the largest real part among complex pairs,
-//!   refined by Brent's method ([`hopf`]).
+//!   refined by Brent's method (module `hopf`).
 //! * *Periodic orbits.* Single shooting on the full coupled state (structure and aerodynamic
 //!   lag states): the state at a Poincaré section (upward crossing of the structural pitch
 //!   through a fixed value), the period and the airspeed are the unknowns; periodicity, the
 //!   phase condition and one continuation equation are solved by Newton with Broyden updates
-//!   of a finite-difference Jacobian of the flow map ([`shooting`]). The BL flow phase and
+//!   of a finite-difference Jacobian of the flow map (module `shooting`). The BL flow phase and
 //!   `tau_v` are the hybrid part of the state, carried from the end of one period to the start
 //!   of the next; the flow map locates every discrete switch inside the time step
-//!   ([`flow`]), which makes it piecewise smooth, so the finite-difference monodromy matrix
+//!   (module `flow`), which makes it piecewise smooth, so the finite-difference monodromy matrix
 //!   over the whole period contains the saltation terms of the switches.
-//! * *Continuation.* Pseudo-arclength in the airspeed with step control ([`branch`]), from a
+//! * *Continuation.* Pseudo-arclength in the airspeed with step control (module `branch`), from a
 //!   Hopf point (two small orbits at prescribed amplitudes, which also classify the Hopf point
 //!   by the side on which the cycle emerges) or from a settled simulated LCO.
 //! * *Stability.* Floquet multipliers = eigenvalues of the monodromy matrix; the multiplier at
@@ -26,19 +26,25 @@
 //!   points (a real multiplier through +1 without a turn) and grazing (a change in the number
 //!   of switches per period) are detected between points and located by bisection.
 //!
-//! ```no_run
+//! ```
 //! use stallflutter::{Case, Model};
-//! let case = Case::from_toml_str(&std::fs::read_to_string("cases/lee-price-wong-1999.toml")?)?;
-//! let model = Model::new(&case)?;
-//! let opt = model.continuation_options(5.5, 9.0);
+//!
+//! let model = Model::new(&Case::dos_santos_2017())?;
+//! let mut opt = model.continuation_options(13.0, 14.0);
+//! opt.max_points = 12;
 //! let c = model.continuation(&opt)?;
-//! println!("Hopf at U* = {:.4} ({})", c.hopf[0].reduced_velocity, c.hopf[0].kind);
-//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! let h = &c.hopf[0];
+//! assert!((h.speed_m_s - 13.3576).abs() < 1e-3 && h.kind == "supercritical");
+//! let first = &c.segments[0].points[0];
+//! assert!(first.stable && first.pitch_amplitude_deg > 0.0);
+//! println!("{}", c.onset().sentence);
+//! # Ok::<(), stallflutter::Error>(())
 //! ```
 
 mod branch;
 mod flow;
 mod hopf;
+mod onset;
 mod shooting;
 #[cfg(test)]
 mod tests;
@@ -50,6 +56,7 @@ use crate::{Error, Model, Result};
 use branch::{at_speed, changes, locate, make_point, step_from, Change, Point};
 use flow::{flow, static_alpha1, FlowError, Stop};
 use nalgebra::DVector;
+pub use onset::Onset;
 use serde::Serialize;
 use shooting::{Shooting, SolveError};
 use std::cell::Cell;
@@ -182,6 +189,11 @@ pub struct OrbitPoint {
     pub newton_iterations: usize,
     /// Located switches of the flow logic per period.
     pub switches_per_period: usize,
+    /// Range of the angle of attack over the cycle `[min, max]` (deg, at the time steps).
+    pub alpha_range_deg: [f64; 2],
+    /// Largest `|Cn'|` over the cycle (Beddoes–Leishman; vortex shedding starts at `Cn1`);
+    /// 0 for the other models.
+    pub cn_prime_max: f64,
 }
 
 /// Why a branch ended.
@@ -245,6 +257,8 @@ pub struct Fold {
     /// A real multiplier passes continuously through +1 (smooth fold); false where the
     /// turn is at a kink of the model.
     pub smooth: bool,
+    /// Which kink of the model the cycle reaches at a non-smooth fold (empty if smooth).
+    pub note: String,
 }
 
 /// A bifurcation other than a Hopf point or a fold.
@@ -374,7 +388,7 @@ pub struct ContinuationRecord {
 }
 
 /// Column names of `branch.csv` (`stallflutter continue --out`).
-pub const BRANCH_COLUMNS: [&str; 13] = [
+pub const BRANCH_COLUMNS: [&str; 16] = [
     "segment",
     "speed_m_s",
     "reduced_velocity",
@@ -387,6 +401,9 @@ pub const BRANCH_COLUMNS: [&str; 13] = [
     "trivial_multiplier_error",
     "newton_iterations",
     "switches_per_period",
+    "alpha_min_deg",
+    "alpha_max_deg",
+    "cn_prime_max",
     "multipliers",
 ];
 
@@ -462,6 +479,9 @@ impl Continuation {
                     format!("{:.3e}", p.trivial_multiplier_error),
                     p.newton_iterations.to_string(),
                     p.switches_per_period.to_string(),
+                    format!("{:.10e}", p.alpha_range_deg[0]),
+                    format!("{:.10e}", p.alpha_range_deg[1]),
+                    format!("{:.10e}", p.cn_prime_max),
                     mults.join(";"),
                 ]);
             }
@@ -744,7 +764,7 @@ impl Model {
                 note: String::new(),
             };
             let follow = !connected[k] && !matches!(opt.start, Start::Simulation { .. });
-            if let Some(u_end) = run.from_hopf(h, &mut rec, follow) {
+            if let Some(u_end) = run.start_at_hopf(h, &mut rec, follow) {
                 // The branch closed onto the equilibrium near another Hopf point.
                 if let Some((j, _)) = hopfs
                     .iter()
@@ -760,7 +780,7 @@ impl Model {
             hopf_out.push(rec);
         }
         match opt.start {
-            Start::Simulation { speed_m_s } => run.from_simulation(speed_m_s)?,
+            Start::Simulation { speed_m_s } => run.start_at_simulated_cycle(speed_m_s)?,
             Start::Auto => {
                 let covered = run.segments.iter().any(|s| {
                     s.points
@@ -771,7 +791,7 @@ impl Model {
                     || run.segments.iter().any(|s| s.stop == StopReason::WorkLimit);
                 if !covered && !spent {
                     // Is there an attractor at the upper end that no branch has found?
-                    run.from_simulation_if_new(hi)?;
+                    run.start_at_new_simulated_cycle(hi)?;
                 }
             }
             Start::Hopf => {}
@@ -869,13 +889,15 @@ impl<'m> Run<'m> {
             trivial_multiplier_error: p.trivial_error(),
             newton_iterations: p.solved.iterations,
             switches_per_period: p.solved.end.events,
+            alpha_range_deg: [tr.alpha[0].to_degrees(), tr.alpha[1].to_degrees()],
+            cn_prime_max: tr.cn_prime,
         }
     }
 
     /// The two small cycles at a Hopf point (amplitude test, fills the classification) and,
     /// if `follow`, the branch continued from them. Returns the airspeed where the branch
     /// ended if it shrank back onto the equilibrium.
-    fn from_hopf(&mut self, h: &hopf::Hopf, rec: &mut HopfPoint, follow: bool) -> Option<f64> {
+    fn start_at_hopf(&mut self, h: &hopf::Hopf, rec: &mut HopfPoint, follow: bool) -> Option<f64> {
         let model = self.model;
         let sys = model.system(h.speed, self.opt.preset_deg).ok()?;
         let n = sys.n_states();
@@ -962,14 +984,13 @@ impl<'m> Run<'m> {
             "subcritical"
         };
         if d1.abs() >= 1e-9 * h.speed && stable != side_super {
-            rec.note =
-                format!(
+            rec.note = format!(
                 "non-smooth Hopf point: the small cycles emerge at {:.6} m/s ({}), on the side \
                  where the eigenvalues of the equilibrium say it is {} (the equilibrium sits on \
                  a kink of the model)",
                 first[0].speed(&sh),
                 if stable { "stable" } else { "unstable" },
-                if side_super == stable { "unstable" } else { "stable" }
+                if side_super { "unstable" } else { "stable" }
             );
         }
         if !follow {
@@ -988,6 +1009,29 @@ impl<'m> Run<'m> {
         end
     }
 
+    /// Which non-smooth feature of the model a cycle touches: the vortex-onset condition
+    /// `|Cn'| = Cn1` or the Kirchhoff break `|alpha| = alpha_1` (within 2 %).
+    fn kink_at(&self, p: &OrbitPoint) -> String {
+        let bl = &self.model.case().aero.beddoes_leishman;
+        let full = self.model.aero_kind() == AeroKind::Bl;
+        let amax = p.alpha_range_deg[0].abs().max(p.alpha_range_deg[1].abs());
+        if full && (p.cn_prime_max - bl.cn1).abs() <= 0.02 * bl.cn1 {
+            format!(
+                "the cycle reaches the vortex-onset condition |Cn'| = Cn1 = {} (grazing of the \
+                 switching surface; largest |Cn'| {:.4})",
+                bl.cn1, p.cn_prime_max
+            )
+        } else if full && (amax - bl.alpha1_deg).abs() <= 0.02 * bl.alpha1_deg {
+            format!(
+                "the cycle reaches the break of the Kirchhoff law |alpha| = alpha_1 = {} deg \
+                 (largest |alpha| {amax:.3} deg)",
+                bl.alpha1_deg
+            )
+        } else {
+            "the multipliers jump across +1 (a kink of the model)".to_string()
+        }
+    }
+
     fn count_newton(&mut self, p: &Point) {
         self.newton += p.solved.iterations;
         self.newton_points += 1;
@@ -995,7 +1039,7 @@ impl<'m> Run<'m> {
 
     /// Continue from the simulated cycle at `u` only if no branch passes there with the same
     /// amplitude.
-    fn from_simulation_if_new(&mut self, u: f64) -> Result<()> {
+    fn start_at_new_simulated_cycle(&mut self, u: f64) -> Result<()> {
         let Some((y, mode, period, c, amp)) = self.settle(u)? else {
             return Ok(());
         };
@@ -1014,7 +1058,7 @@ impl<'m> Run<'m> {
         Ok(())
     }
 
-    fn from_simulation(&mut self, u: f64) -> Result<()> {
+    fn start_at_simulated_cycle(&mut self, u: f64) -> Result<()> {
         match self.settle(u)? {
             Some((y, mode, period, c, _)) => {
                 self.continue_from_state(u, y, mode, period, c);
@@ -1309,6 +1353,12 @@ impl<'m> Run<'m> {
                                 i != p.triv && (m - nalgebra::Complex::new(1.0, 0.0)).norm() < 0.05
                             })
                         };
+                        let smooth = near1(&pa) && near1(&pb);
+                        let note = if smooth {
+                            String::new()
+                        } else {
+                            self.kink_at(&oa)
+                        };
                         self.folds.push(Fold {
                             speed_m_s: if tu > 0.0 {
                                 oa.speed_m_s.max(ob.speed_m_s)
@@ -1319,7 +1369,8 @@ impl<'m> Run<'m> {
                             pitch_amplitude_deg: 0.5
                                 * (oa.pitch_amplitude_deg + ob.pitch_amplitude_deg),
                             segment: seg_index,
-                            smooth: near1(&pa) && near1(&pb),
+                            smooth,
+                            note,
                         })
                     }
                     Change::Stability => {
