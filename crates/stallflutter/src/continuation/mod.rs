@@ -692,14 +692,20 @@ impl Model {
                 ))
             }
             other => {
+                let why = if other.is_discrete_time() {
+                    "is a discrete-time model (its states are updated once per time step, so \
+                     its flow map is not a smooth function of the period)"
+                } else {
+                    "is not supported by the shooting method"
+                };
                 return Err(Error::invalid(
                     "aero.model",
                     format!(
-                        "`{}` does not fit shooting (continuation needs a continuous-time \
-                         model: bl, bl-attached, wagner or quasi-steady)",
+                        "`{}` {why}: continuation needs a continuous-time model (bl, \
+                         bl-attached, wagner or quasi-steady)",
                         other.as_str()
                     ),
-                ))
+                ));
             }
         }
         self.system(opt.speed_max_m_s, opt.preset_deg)?;

@@ -13,7 +13,7 @@ pub struct Onset {
     /// `jump-at-kink` (small stable cycles from the Hopf point end at a fold where the cycle
     /// reaches a kink of the model; the response jumps to a large-cycle branch),
     /// `supercritical-hopf-with-folds` (the stable branch from a supercritical Hopf point
-    /// later folds), `no-hopf` (no Hopf point in the range; stable cycles from a simulation) or
+    /// folds; with a second fold at a lower airspeed the response jumps, with hysteresis), `no-hopf` (no Hopf point in the range; stable cycles from a simulation) or
     /// `none` (neither).
     pub kind: &'static str,
     /// Airspeed where the equilibrium loses stability (m/s).
@@ -110,14 +110,28 @@ impl Continuation {
                     ),
                 )
             }
-            ("supercritical", Some(f)) => (
-                "supercritical-hopf-with-folds",
-                format!(
-                    "Supercritical Hopf bifurcation at {uh:.3} m/s{nonsmooth}; the stable branch \
-                     folds at {:.3} m/s (pitch amplitude {:.2} deg).",
-                    f.speed_m_s, f.pitch_amplitude_deg
-                ),
-            ),
+            ("supercritical", Some(f)) => {
+                let jump = folds
+                    .get(1)
+                    .filter(|g| g.speed_m_s < f.speed_m_s)
+                    .map(|g| {
+                        format!(
+                            "; an unstable branch returns from there to a fold at {:.3} m/s \
+                             (pitch amplitude {:.2} deg), so the response jumps to larger LCOs \
+                             (hysteresis {:.3}-{:.3} m/s)",
+                            g.speed_m_s, g.pitch_amplitude_deg, g.speed_m_s, f.speed_m_s
+                        )
+                    })
+                    .unwrap_or_default();
+                (
+                    "supercritical-hopf-with-folds",
+                    format!(
+                        "Supercritical Hopf bifurcation at {uh:.3} m/s{nonsmooth}; the small \
+                         stable LCOs fold at {:.3} m/s (pitch amplitude {:.2} deg){jump}.",
+                        f.speed_m_s, f.pitch_amplitude_deg
+                    ),
+                )
+            }
             ("subcritical", _) => match lowest_fold {
                 Some(g) => (
                     "subcritical-hopf",
