@@ -198,9 +198,9 @@ fn print_tables(c: &Continuation, r: &ContinuationRecord) {
             f.reduced_velocity,
             f.pitch_amplitude_deg,
             if f.smooth {
-                ""
+                String::new()
             } else {
-                " (at a kink of the model)"
+                format!(" (non-smooth: {})", f.note)
             }
         );
     }
@@ -435,27 +435,13 @@ fn figure(c: &Continuation, sweep: Option<&[SweepPoint]>, reduced: bool) -> Vec<
         let folds: Vec<(f64, f64)> = c
             .folds
             .iter()
-            .filter_map(|f| {
-                let seg = c.segments.get(f.segment)?;
-                // The fold's amplitude in this panel: the branch point nearest the fold.
-                let p = seg.points.iter().min_by(|a, b| {
-                    (a.speed_m_s - f.speed_m_s)
-                        .abs()
-                        .hypot(a.pitch_amplitude_deg - f.pitch_amplitude_deg)
-                        .total_cmp(
-                            &(b.speed_m_s - f.speed_m_s)
-                                .abs()
-                                .hypot(b.pitch_amplitude_deg - f.pitch_amplitude_deg),
-                        )
-                })?;
-                Some((
-                    x(f.speed_m_s),
-                    if which == 0 {
-                        f.pitch_amplitude_deg
-                    } else {
-                        p.plunge_amplitude_mm
-                    },
-                ))
+            .map(|f| {
+                let a = if which == 0 {
+                    f.pitch_amplitude_deg
+                } else {
+                    f.plunge_amplitude_mm
+                };
+                (x(f.speed_m_s), a)
             })
             .collect();
         if !folds.is_empty() {
@@ -468,14 +454,13 @@ fn figure(c: &Continuation, sweep: Option<&[SweepPoint]>, reduced: bool) -> Vec<
                 .other_bifurcations
                 .iter()
                 .filter(|o| o.kind == *kind)
-                .filter_map(|o| {
-                    let seg = c.segments.get(o.segment?)?;
-                    let p = seg.points.iter().min_by(|a, b| {
-                        (a.speed_m_s - o.speed_m_s)
-                            .abs()
-                            .total_cmp(&(b.speed_m_s - o.speed_m_s).abs())
-                    })?;
-                    Some((x(o.speed_m_s), amp(p)))
+                .map(|o| {
+                    let a = if which == 0 {
+                        o.pitch_amplitude_deg
+                    } else {
+                        o.plunge_amplitude_mm
+                    };
+                    (x(o.speed_m_s), a)
                 })
                 .collect();
             if !pts.is_empty() {

@@ -252,6 +252,8 @@ pub struct Fold {
     pub reduced_velocity: f64,
     /// Pitch amplitude of the cycle at the fold (deg).
     pub pitch_amplitude_deg: f64,
+    /// Plunge amplitude of the cycle at the fold (mm).
+    pub plunge_amplitude_mm: f64,
     /// Index of the segment.
     pub segment: usize,
     /// A real multiplier passes continuously through +1 (smooth fold); false where the
@@ -274,6 +276,10 @@ pub struct OtherBifurcation {
     pub speed_m_s: f64,
     /// Reduced velocity `U / (b w_t)`.
     pub reduced_velocity: f64,
+    /// Pitch amplitude of the cycle there (deg; 0 on the equilibrium branch).
+    pub pitch_amplitude_deg: f64,
+    /// Plunge amplitude of the cycle there (mm; 0 on the equilibrium branch).
+    pub plunge_amplitude_mm: f64,
     /// Index of the segment (`None` for the equilibrium branch).
     pub segment: Option<usize>,
     /// What changed.
@@ -746,6 +752,8 @@ impl Model {
                     kind: "divergence",
                     speed_m_s: u,
                     reduced_velocity: u / bw,
+                    pitch_amplitude_deg: 0.0,
+                    plunge_amplitude_mm: 0.0,
                     segment: None,
                     note:
                         "a real eigenvalue of the equilibrium crosses zero (linear interpolation \
@@ -1374,6 +1382,8 @@ impl<'m> Run<'m> {
                             reduced_velocity: u / bw,
                             pitch_amplitude_deg: 0.5
                                 * (oa.pitch_amplitude_deg + ob.pitch_amplitude_deg),
+                            plunge_amplitude_mm: 0.5
+                                * (oa.plunge_amplitude_mm + ob.plunge_amplitude_mm),
                             segment: seg_index,
                             smooth,
                             note,
@@ -1422,6 +1432,10 @@ impl<'m> Run<'m> {
                             kind,
                             speed_m_s: u,
                             reduced_velocity: u / bw,
+                            pitch_amplitude_deg: 0.5
+                                * (oa.pitch_amplitude_deg + ob.pitch_amplitude_deg),
+                            plunge_amplitude_mm: 0.5
+                                * (oa.plunge_amplitude_mm + ob.plunge_amplitude_mm),
                             segment: Some(seg_index),
                             note: what,
                         });
@@ -1431,6 +1445,10 @@ impl<'m> Run<'m> {
                             kind: "grazing",
                             speed_m_s: u,
                             reduced_velocity: u / bw,
+                            pitch_amplitude_deg: 0.5
+                                * (oa.pitch_amplitude_deg + ob.pitch_amplitude_deg),
+                            plunge_amplitude_mm: 0.5
+                                * (oa.plunge_amplitude_mm + ob.plunge_amplitude_mm),
                             segment: Some(seg_index),
                             note: format!(
                                 "switches of the flow logic per period: {} -> {}",
