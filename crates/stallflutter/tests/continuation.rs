@@ -166,7 +166,10 @@ fn continuation_refuses_frequency_domain_aero_and_bad_options() {
 /// Largest real part among complex eigenvalue pairs at the equilibrium (1/s).
 fn growth(model: &Model, u: f64, preset: f64) -> f64 {
     let st = model.stability(u, preset).expect("stability");
-    st.modes.iter().map(|m| m.real).fold(f64::NEG_INFINITY, f64::max)
+    st.modes
+        .iter()
+        .map(|m| m.real)
+        .fold(f64::NEG_INFINITY, f64::max)
 }
 
 #[test]
@@ -174,14 +177,21 @@ fn hopf_points_are_located_to_one_part_in_a_million() {
     // The growth rate of the critical pair changes sign within U_H (1 -+ 1e-6).
     let lpw = Model::new(&case("lee-price-wong-1999.toml")).unwrap();
     let paper = Model::new(&Case::dos_santos_2017()).unwrap();
-    for (model, lo, hi, preset) in [(&lpw, 5.5, 9.0, 0.0), (&paper, 12.0, 17.0, 0.0), (&paper, 12.0, 17.0, 5.0)] {
+    for (model, lo, hi, preset) in [
+        (&lpw, 5.5, 9.0, 0.0),
+        (&paper, 12.0, 17.0, 0.0),
+        (&paper, 12.0, 17.0, 5.0),
+    ] {
         let mut opt = model.continuation_options(lo, hi);
         opt.preset_deg = preset;
         opt.start = stallflutter::continuation::Start::Hopf;
         opt.max_points = 2;
         let c = model.continuation(&opt).expect("continuation");
         let u = c.hopf[0].speed_m_s;
-        let (a, b) = (growth(model, u * (1.0 - 1e-6), preset), growth(model, u * (1.0 + 1e-6), preset));
+        let (a, b) = (
+            growth(model, u * (1.0 - 1e-6), preset),
+            growth(model, u * (1.0 + 1e-6), preset),
+        );
         println!("Hopf {u:.9} m/s (preset {preset}): growth {a:.3e} / {b:.3e} 1/s at -/+ 1e-6");
         assert!(a < 0.0 && b > 0.0, "{a} {b}");
     }

@@ -4,10 +4,14 @@
 //! the event-located flow map across switches of the BL logic. The measured figures are
 //! printed (`--nocapture`) and quoted in `docs/continuation.md`.
 
+use super::branch::Point;
+use super::flow;
 use super::hopf::eigenvector;
-use super::shooting::multipliers;
+use super::run::settled_orbit;
+use super::shooting::{multipliers, Shooting};
 use super::*;
 use crate::integrate::{simulate_from, SimOptions};
+use crate::system::{StateVec, MAX_STATES, N_STRUCT};
 use crate::Case;
 use nalgebra::{Complex, DMatrix};
 
