@@ -246,3 +246,71 @@ pub(crate) fn locate(
 pub(crate) fn tangent_cos(p: &Point, q: &Point, w: &DVector<f64>) -> f64 {
     wdot(&p.tangent, &q.tangent, w)
 }
+
+/// The kind of a located change of the number of multipliers outside the unit circle, from the
+/// critical multipliers on its two sides: `stability-jump` if either is more than 0.02 off the
+/// circle in modulus (the crossing is discontinuous: a switch of the model), else
+/// `neimark-sacker` (complex), `period-doubling` (real, negative) or `branch-point` (real,
+/// positive), with a description.
+pub(crate) fn classify_crossing(ma: Complex<f64>, mb: Complex<f64>) -> (&'static str, String) {
+    let m = if (ma.norm() - 1.0).abs() < (mb.norm() - 1.0).abs() {
+        ma
+    } else {
+        mb
+    };
+    let gap = (ma.norm() - 1.0).abs().max((mb.norm() - 1.0).abs());
+    let real = m.im.abs() <= 1e-9 * (1.0 + m.norm());
+    if gap > 0.02 {
+        (
+            "stability-jump",
+            format!(
+                "a multiplier jumps across the unit circle (modulus {:.4} -> {:.4}) at a switch \
+                 of the model",
+                ma.norm(),
+                mb.norm()
+            ),
+        )
+    } else if !real {
+        (
+            "neimark-sacker",
+            format!("the pair {m:.4} crosses the unit circle"),
+        )
+    } else if m.re < 0.0 {
+        (
+            "period-doubling",
+            format!("a real multiplier crosses -1 ({:.4})", m.re),
+        )
+    } else {
+        (
+            "branch-point",
+            format!("a real multiplier crosses +1 without a fold ({:.4})", m.re),
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::classify_crossing;
+    use nalgebra::Complex;
+
+    #[test]
+    fn crossings_are_named_by_the_critical_multiplier() {
+        let c = |re: f64, im: f64| Complex::new(re, im);
+        assert_eq!(
+            classify_crossing(c(-0.995, 0.0), c(-1.004, 0.0)).0,
+            "period-doubling"
+        );
+        assert_eq!(
+            classify_crossing(c(0.3, 0.94), c(0.3, 0.96)).0,
+            "neimark-sacker"
+        );
+        assert_eq!(
+            classify_crossing(c(0.997, 0.0), c(1.003, 0.0)).0,
+            "branch-point"
+        );
+        assert_eq!(
+            classify_crossing(c(0.8, 0.0), c(1.3, 0.0)).0,
+            "stability-jump"
+        );
+    }
+}

@@ -2,7 +2,9 @@
 //! branch loop with step control, landing on range ends and probe speeds, and the recording of
 //! folds and other bifurcations.
 
-use super::branch::{at_speed, changes, locate, make_point, step_from, Change, Point};
+use super::branch::{
+    at_speed, changes, classify_crossing, locate, make_point, step_from, Change, Point,
+};
 use super::flow::{flow, static_alpha1, FlowError, Stop};
 use super::hopf;
 use super::shooting::{self, Shooting, SolveError};
@@ -576,44 +578,7 @@ impl<'m> Run<'m> {
                         })
                     }
                     Change::Stability => {
-                        // The multiplier that crosses: nearest the unit circle on either side.
-                        let (ma, mb) = (pa.critical(), pb.critical());
-                        let m = if (ma.norm() - 1.0).abs() < (mb.norm() - 1.0).abs() {
-                            ma
-                        } else {
-                            mb
-                        };
-                        let gap = (ma.norm() - 1.0).abs().max((mb.norm() - 1.0).abs());
-                        let real = m.im.abs() <= 1e-9 * (1.0 + m.norm());
-                        let (kind, what) = if gap > 0.02 {
-                            (
-                                "stability-jump",
-                                format!(
-                                    "a multiplier jumps across the unit circle (modulus {:.4} -> \
-                                     {:.4}) at a switch of the model",
-                                    ma.norm(),
-                                    mb.norm()
-                                ),
-                            )
-                        } else if !real {
-                            (
-                                "neimark-sacker",
-                                format!("the pair {m:.4} crosses the unit circle"),
-                            )
-                        } else if m.re < 0.0 {
-                            (
-                                "period-doubling",
-                                format!("a real multiplier crosses -1 ({:.4})", m.re),
-                            )
-                        } else {
-                            (
-                                "branch-point",
-                                format!(
-                                    "a real multiplier crosses +1 without a fold ({:.4})",
-                                    m.re
-                                ),
-                            )
-                        };
+                        let (kind, what) = classify_crossing(pa.critical(), pb.critical());
                         self.other.push(OtherBifurcation {
                             kind,
                             speed_m_s: u,

@@ -21,6 +21,9 @@ use crate::{Error, Model, Result};
 use nalgebra::{Complex, DMatrix, DVector};
 use std::cell::Cell;
 
+/// Most time steps per period (work limit of one flow map).
+pub(crate) const MAX_STEPS_PER_PERIOD: usize = 200_000;
+
 /// Relative forward-difference step of the flow-map Jacobian (in scaled unknowns).
 pub(crate) const FD_STEP: f64 = 1e-7;
 
@@ -138,6 +141,13 @@ impl<'a> Shooting<'a> {
             return Err(SolveError::WorkLimit);
         }
         self.flows.set(k);
+        if self.steps.get() > MAX_STEPS_PER_PERIOD {
+            return Err(SolveError::Fatal(format!(
+                "one period needs {} time steps (more than {MAX_STEPS_PER_PERIOD}): increase \
+                 the time step",
+                self.steps.get()
+            )));
+        }
         let (y, period, speed) = self.unpack(z);
         if !(period.is_finite() && period > 0.0 && speed.is_finite() && speed > 0.0) {
             return Err(SolveError::NoConvergence(format!(
