@@ -403,9 +403,10 @@ fn figure(c: &Continuation, sweep: Option<&[SweepPoint]>, reduced: bool) -> Vec<
             }
         }
         if let Some(rows) = sweep {
+            // Down first, so the up branch's triangles stay visible inside its circles.
             for (kind, mark, style) in [
-                (BranchKind::Up, Mark::Triangle, 1),
                 (BranchKind::Down, Mark::Circle, 3),
+                (BranchKind::Up, Mark::Triangle, 1),
             ] {
                 let xy: Vec<(f64, f64)> = rows
                     .iter()
