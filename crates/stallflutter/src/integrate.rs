@@ -442,6 +442,41 @@ impl<M, E, const N: usize> Segment<'_, M, E, N> {
         let [a, b, c, d] = self.basis(t);
         a * self.y0[i] + b * self.f0[i] + c * self.y1[i] + d * self.f1[i]
     }
+
+    /// Smallest and largest value of component `i` of the dense output over `[t0, t]`
+    /// (`t <= t1`): the ends and the stationary points of the cubic in between.
+    pub fn range(&self, i: usize, t: f64) -> [f64; 2] {
+        let (a, b) = (self.component_at(i, self.t0), self.component_at(i, t));
+        let mut r = [a.min(b), a.max(b)];
+        // p(s) = h00 y0 + h10 h f0 + h01 y1 + h11 h f1; p'(s) = A s^2 + B s + C.
+        let (p0, d0, p1, d1) = (
+            self.y0[i],
+            self.len * self.f0[i],
+            self.y1[i],
+            self.len * self.f1[i],
+        );
+        let qa = 6.0 * p0 + 3.0 * d0 - 6.0 * p1 + 3.0 * d1;
+        let qb = -6.0 * p0 - 4.0 * d0 + 6.0 * p1 - 2.0 * d1;
+        let qc = d0;
+        let s_end = (t - self.t0) / self.len;
+        let mut roots = [f64::NAN; 2];
+        if qa.abs() > 1e-300 {
+            let disc = qb * qb - 4.0 * qa * qc;
+            if disc >= 0.0 {
+                let q = -0.5 * (qb + qb.signum() * disc.sqrt());
+                roots = [q / qa, if q != 0.0 { qc / q } else { f64::NAN }];
+            }
+        } else if qb.abs() > 1e-300 {
+            roots[0] = -qc / qb;
+        }
+        for s in roots {
+            if s > 0.0 && s < s_end {
+                let v = self.component_at(i, self.t0 + s * self.len);
+                r = [r[0].min(v), r[1].max(v)];
+            }
+        }
+        r
+    }
 }
 
 /// Number of cached coefficient sets per state (the BL lags take at most five values of
@@ -538,6 +573,13 @@ impl<S: Hybrid<N>, const N: usize> ExpStepper<S, N> {
     /// hybrid stepper would; for studies of the benefit of event location).
     pub fn set_event_location(&mut self, on: bool) {
         self.locate = on;
+    }
+
+    /// Integrate the slaved stiff states as deviations from their quasi-steady values (on by
+    /// default where the system has them; see [`Hybrid::evaluate`]).
+    pub fn set_slaved(&mut self, on: bool) {
+        self.slaved = on && self.sys.has_slaved();
+        self.refresh();
     }
 
     /// The system.
@@ -685,6 +727,21 @@ impl<S: Hybrid<N>, const N: usize> ExpStepper<S, N> {
         admissible: impl Fn(&[f64; N]) -> bool,
         mut on_segment: impl FnMut(&Segment<S::Mode, S::Eval, N>),
     ) -> Result<(), Stopped> {
+        self.advance_until(t_end, admissible, |seg| {
+            on_segment(seg);
+            true
+        })
+        .map(|_| ())
+    }
+
+    /// [`ExpStepper::advance_to`], stopping early after the first interval for which
+    /// `on_segment` returns false; returns whether `t_end` was reached.
+    pub fn advance_until(
+        &mut self,
+        t_end: f64,
+        admissible: impl Fn(&[f64; N]) -> bool,
+        mut on_segment: impl FnMut(&Segment<S::Mode, S::Eval, N>) -> bool,
+    ) -> Result<bool, Stopped> {
         let n = self.n;
         while t_end - self.t > 1e-9 * self.h {
             let remaining = t_end - self.t;
@@ -758,7 +815,7 @@ impl<S: Hybrid<N>, const N: usize> ExpStepper<S, N> {
                 *end
             };
             self.stats.steps += 1;
-            on_segment(&Segment {
+            let go_on = on_segment(&Segment {
                 t0,
                 t1,
                 mode: &mode,
@@ -775,8 +832,11 @@ impl<S: Hybrid<N>, const N: usize> ExpStepper<S, N> {
             });
             self.t = t1;
             self.cur = next;
+            if !go_on {
+                return Ok(false);
+            }
         }
-        Ok(())
+        Ok(true)
     }
 
     /// Evaluate the dense output of `seg` at fraction `theta` of its step.
@@ -1123,6 +1183,28 @@ impl<'a, A: AeroModel> Integrator<'a, A> {
     /// Turn event location off (see [`ExpStepper::set_event_location`]).
     pub fn set_event_location(&mut self, on: bool) {
         self.stepper.set_event_location(on);
+    }
+
+    /// Slaved stiff states as deviations from quasi-steady (see [`ExpStepper::set_slaved`]).
+    pub fn set_slaved(&mut self, on: bool) {
+        self.stepper.set_slaved(on);
+    }
+
+
+    /// [`Integrator::advance_to`], stopping after the first interval for which `on_segment`
+    /// returns false; returns whether `t_end` was reached.
+    pub fn advance_until(
+        &mut self,
+        t_end: f64,
+        admissible: impl Fn(&StateVec) -> bool,
+        on_segment: impl FnMut(&AeroelasticSegment<A>) -> bool,
+    ) -> Result<bool, Stopped> {
+        let n = self.stepper.n;
+        self.stepper.advance_until(
+            t_end,
+            |y| y[..n].iter().all(|v| v.is_finite()) && admissible(y),
+            on_segment,
+        )
     }
 
     /// Advance to time `t_end` (s), calling `on_segment` after each accepted interval. Stops

@@ -1,37 +1,32 @@
 //! The flow map of the hybrid aeroelastic system, with the discrete switches of the
 //! Beddoes–Leishman logic located inside the time step.
 //!
-//! The library's time stepping ([`crate::integrate`]) freezes the BL flow phase over a step and
-//! updates it at the step's end, so a switch (vortex onset at `|Cn'| = Cn1`, the sign change of
-//! `alpha alpha'` in the vortex phase, the `tau_v` thresholds, reattachment at `f_a = 0.7`)
-//! happens at the first step boundary after the switching condition is met. As a function of
-//! the initial state, that flow map is *discontinuous*: when a switch moves from one boundary to
-//! the next, the end state jumps by `h` times the jump of the vector field. A finite-difference
-//! Jacobian of such a map either misses the switching-time sensitivity (the saltation term) or,
-//! when a perturbation moves a switch across a boundary, is garbage.
+//! With switches applied at step boundaries a switch (vortex onset at `|Cn'| = Cn1`, the sign
+//! change of `alpha alpha'` in the vortex phase, the `tau_v` thresholds, reattachment at
+//! `f_a = 0.7`) happens at the first step boundary after the switching condition is met. As a
+//! function of the initial state, that flow map is *discontinuous*: when a switch moves from one
+//! boundary to the next, the end state jumps by `h` times the jump of the vector field. A
+//! finite-difference Jacobian of such a map either misses the switching-time sensitivity (the
+//! saltation term) or, when a perturbation moves a switch across a boundary, is garbage.
 //!
-//! [`flow`] therefore integrates with the library's ETDRK4 [`Stepper`] and, whenever the mode
-//! update at a step's end would change the *discrete signature* of the mode (phase, `tau_v`
-//! running, `Cv` active, the scheduled time constants `T_f`, `T_v`, the static/dynamic break
-//! angle), locates the switching instant inside the step: bisection on the sub-step fraction
-//! with the mode update evaluated on the cubic Hermite interpolant of the step (end states and
-//! derivatives), to 1e-13 of the step. The step is then split there: the first part is
-//! integrated with the old mode, the rest with the new one. The resulting map is piecewise
-//! smooth with switching times that depend smoothly on the initial state, so a
-//! finite-difference Jacobian over the whole period contains the saltation terms of every
-//! switch. The continuous re-freezing of the break angle `alpha_1(f_a)` in the vortex phase at
-//! step boundaries is kept as in the simulation (it is smooth in the initial state).
+//! [`flow`] therefore uses the library's integrator ([`crate::integrate::Integrator`]), which
+//! locates every switch on the step's dense output and restarts the step there (see
+//! `docs/model.md` §5), with the non-circulatory states in their plain form (see [`flow`]). The resulting map is piecewise smooth with switching times that depend
+//! smoothly on the initial state, so a finite-difference Jacobian over the whole period contains
+//! the saltation terms of every switch. This module adds the stops the shooting needs (a fixed
+//! time or an upward section crossing of the structural pitch, located on the dense output) and
+//! the extremes of the orbit.
 //!
 //! This is the only function of the continuation that touches the integrator.
 
-use crate::aero::{AeroModel, AnyAero, AnyMode, Branch};
-use crate::integrate::{Scheme, Stepper};
+use crate::aero::{AeroModel, AnyAero, AnyMode, Branch, FlowPhase};
+use crate::integrate::{Integrator, Scheme};
 use crate::system::{StateVec, System, MAX_STATES, N_STRUCT};
 
 /// The system type the continuation works on.
 pub(crate) type Sys = System<AnyAero>;
 
-/// Bisection of a switching instant: iterations and relative tolerance (of the step).
+/// Bisection of a section crossing: iterations and relative tolerance (of the step).
 const BISECT_ITERS: usize = 60;
 const BISECT_TOL: f64 = 1e-13;
 
@@ -55,8 +50,10 @@ pub(crate) fn static_alpha1(sys: &Sys) -> f64 {
 }
 
 /// The discrete signature of `mode` (`None` for models without discrete state); `alpha10` is
-/// [`static_alpha1`].
+/// [`static_alpha1`] (kept for the callers; the break angle is static except in the vortex
+/// phase with `|alpha|` decreasing).
 pub(crate) fn signature(alpha10: f64, mode: &AnyMode) -> Option<Signature> {
+    let _ = alpha10;
     match mode {
         AnyMode::Bl(m) => Some(Signature {
             phase: m.phase.code(),
@@ -64,7 +61,7 @@ pub(crate) fn signature(alpha10: f64, mode: &AnyMode) -> Option<Signature> {
             cv_active: m.cv_active,
             tf: m.tf.to_bits(),
             tv: m.tv.to_bits(),
-            alpha1_static: m.alpha1_deg == alpha10,
+            alpha1_static: !(m.phase == FlowPhase::VortexShedding && !m.increasing),
         }),
         #[allow(unreachable_patterns)]
         _ => None,
@@ -95,8 +92,7 @@ pub(crate) enum Stop {
     },
 }
 
-/// Extremes of the structural displacements over a flow (refined inside each step with the
-/// cubic Hermite interpolant).
+/// Extremes of the structural displacements over a flow (of the dense output).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Track {
     /// Minimum / maximum structural pitch `tb` (rad).
@@ -131,75 +127,14 @@ impl Track {
         }
     }
 
-    /// Include the segment from `(ya, fa)` to `(yb, fb)` of length `len` (s).
-    fn segment(&mut self, ya: &StateVec, fa: &StateVec, yb: &StateVec, fb: &StateVec, len: f64) {
+    /// Include the interval of `seg` up to time `t`.
+    fn segment(&mut self, seg: &crate::integrate::AeroelasticSegment<AnyAero>, t: f64) {
         for (pos, out) in [(1usize, &mut self.pitch), (0usize, &mut self.plunge)] {
-            let (p0, p1) = (ya[pos], yb[pos]);
-            let (d0, d1) = (len * fa[pos], len * fb[pos]);
-            out[0] = out[0].min(p1);
-            out[1] = out[1].max(p1);
-            if d0 * d1 < 0.0 {
-                // p(s) = h00 p0 + h10 d0 + h01 p1 + h11 d1; p'(s) = a s^2 + b s + c.
-                let a = 6.0 * p0 + 3.0 * d0 - 6.0 * p1 + 3.0 * d1;
-                let b = -6.0 * p0 - 4.0 * d0 + 6.0 * p1 - 2.0 * d1;
-                let c = d0;
-                for s in quadratic_roots(a, b, c) {
-                    if s > 0.0 && s < 1.0 {
-                        let v = hermite1(p0, d0, p1, d1, s);
-                        out[0] = out[0].min(v);
-                        out[1] = out[1].max(v);
-                    }
-                }
-            }
+            let [lo, hi] = seg.range(pos, t);
+            out[0] = out[0].min(lo);
+            out[1] = out[1].max(hi);
         }
     }
-}
-
-fn quadratic_roots(a: f64, b: f64, c: f64) -> Vec<f64> {
-    if a.abs() < 1e-300 {
-        if b.abs() < 1e-300 {
-            return Vec::new();
-        }
-        return vec![-c / b];
-    }
-    let disc = b * b - 4.0 * a * c;
-    if disc < 0.0 {
-        return Vec::new();
-    }
-    let q = -0.5 * (b + b.signum() * disc.sqrt());
-    let mut r = vec![q / a];
-    if q != 0.0 {
-        r.push(c / q);
-    }
-    r
-}
-
-#[inline]
-fn hermite1(p0: f64, d0: f64, p1: f64, d1: f64, s: f64) -> f64 {
-    let s2 = s * s;
-    let s3 = s2 * s;
-    (2.0 * s3 - 3.0 * s2 + 1.0) * p0
-        + (s3 - 2.0 * s2 + s) * d0
-        + (-2.0 * s3 + 3.0 * s2) * p1
-        + (s3 - s2) * d1
-}
-
-/// Cubic Hermite interpolant of a step at fraction `s`.
-#[inline]
-fn hermite(
-    n: usize,
-    ya: &StateVec,
-    fa: &StateVec,
-    yb: &StateVec,
-    fb: &StateVec,
-    len: f64,
-    s: f64,
-) -> StateVec {
-    let mut y = [0.0; MAX_STATES];
-    for i in 0..n {
-        y[i] = hermite1(ya[i], len * fa[i], yb[i], len * fb[i], s);
-    }
-    y
 }
 
 /// Why a flow failed.
@@ -230,227 +165,97 @@ pub(crate) struct FlowEnd {
 const MAX_PITCH: f64 = std::f64::consts::FRAC_PI_2;
 const MAX_PLUNGE: f64 = 100.0;
 
-#[inline]
-fn full_rhs(sys: &Sys, y: &StateVec, mode: &AnyMode, f: &mut StateVec) -> crate::system::Eval {
-    sys.rhs(y, mode, Branch::AsWritten, f)
-}
-
-fn stiff(sys: &Sys, mode: &AnyMode) -> StateVec {
-    let mut l = [0.0; MAX_STATES];
-    sys.stiff_diagonal(mode, &mut l);
-    l
-}
-
-/// The mode at the end of a (sub)step of length `len` that started in `mode`, evaluated at
-/// state `y` (its derivative is computed with the advanced mode).
-fn updated(sys: &Sys, y: &StateVec, mode: &AnyMode, len: f64) -> AnyMode {
-    let mut f = [0.0; MAX_STATES];
-    let ev = full_rhs(sys, y, &sys.aero.advance(mode, len), &mut f);
-    let mut m = *mode;
-    sys.aero.update_mode(&y[N_STRUCT..], &ev.input, &mut m, len);
-    m
-}
-
-/// Integrate the hybrid system from `(y0, mode0)` until `stop`, placing the discrete switches
-/// of the flow logic inside the steps (module documentation).
+/// Integrate the hybrid system from `(y0, mode0)` until `stop`, with the discrete switches of
+/// the flow logic located inside the steps (module documentation).
 pub(crate) fn flow(
     sys: &Sys,
     y0: &StateVec,
     mode0: &AnyMode,
     stop: Stop,
 ) -> Result<FlowEnd, FlowError> {
-    let n = sys.n_states();
-    let (h, nsteps, section) = match stop {
-        Stop::Time { period, steps } => (period / steps.max(1) as f64, steps.max(1), None),
+    let (h, t_end, section) = match stop {
+        Stop::Time { period, steps } => (period / steps.max(1) as f64, period, None),
         Stop::Section {
             h,
             pitch,
             min_time,
             max_time,
-        } => (h, (max_time / h).ceil() as usize, Some((pitch, min_time))),
+        } => (h, max_time, Some((pitch, min_time))),
     };
-    let alpha10 = static_alpha1(sys);
-    let mut y = *y0;
-    let mut mode = *mode0;
-    let mut main = Stepper::new(sys, h, Scheme::Etdrk4, &mode);
-    let mut l = stiff(sys, &mode);
-    let mut f = [0.0; MAX_STATES];
-    full_rhs(sys, &y, &mode, &mut f);
-    let mut track = Track::new(sys, &y);
-    let mut events = 0usize;
-    for k in 0..nsteps {
-        let t = k as f64 * h;
-        let mut n1 = [0.0; MAX_STATES];
-        for i in 0..n {
-            n1[i] = f[i] - l[i] * y[i];
-        }
-        let y_old = main.step(&y, &n1, &mode);
-        if !y_old[..n].iter().all(|v| v.is_finite())
-            || y_old[1].abs() > MAX_PITCH
-            || y_old[0].abs() > MAX_PLUNGE
-        {
-            return Err(FlowError::Diverged(t));
-        }
-        let madv = sys.aero.advance(&mode, h);
-        let mut f_old = [0.0; MAX_STATES];
-        let ev = full_rhs(sys, &y_old, &madv, &mut f_old);
-        let mut mnew = mode;
-        let changed = sys
-            .aero
-            .update_mode(&y_old[N_STRUCT..], &ev.input, &mut mnew, h);
-        let sig0 = signature(alpha10, &mode);
-        if sig0.is_none() || signature(alpha10, &mnew) == sig0 {
-            if let Some(end) = crossing(
-                sys, section, t, &y, &f, &n1, &y_old, &f_old, &mode, h, &mut track, events,
-            ) {
-                return Ok(end);
+    let mut it = Integrator::new(sys, h, Scheme::Etdrk4, *y0, *mode0);
+    // The plain formulation of the non-circulatory states (no slaved deviations): at 1 ms it
+    // gives the attached cycle's trivial multiplier to 4e-6 (2.6e-5 with them), and the
+    // stalled cycle's to 3.4e-4 (module `tests`, docs/continuation.md).
+    it.set_slaved(false);
+    let mut track = Track::new(sys, y0);
+    let mut hit: Option<(StateVec, AnyMode, f64)> = None;
+    let res = it.advance_until(
+        t_end,
+        |y| y[1].abs() <= MAX_PITCH && y[0].abs() <= MAX_PLUNGE,
+        |seg| {
+            if let Some((c, tmin)) = section {
+                let p0 = seg.component_at(1, seg.t0);
+                if p0 < c && seg.end_state[1] >= c && seg.t1 >= tmin {
+                    // Upward crossing inside [t0, t1], located on the dense output.
+                    let (mut lo, mut hi) = (seg.t0, seg.t1);
+                    for _ in 0..BISECT_ITERS {
+                        if hi - lo < BISECT_TOL * (seg.t1 - seg.t0).max(1e-300) {
+                            break;
+                        }
+                        let mid = 0.5 * (lo + hi);
+                        if seg.component_at(1, mid) >= c {
+                            hi = mid;
+                        } else {
+                            lo = mid;
+                        }
+                    }
+                    let tc = hi;
+                    let yc = if tc == seg.t1 {
+                        *seg.end_state
+                    } else {
+                        seg.state_at(tc)
+                    };
+                    let elapsed = tc - seg.t0;
+                    let mut f = [0.0; MAX_STATES];
+                    let ev = sys.rhs(
+                        &yc,
+                        &sys.aero.advance(seg.mode, elapsed),
+                        Branch::AsWritten,
+                        &mut f,
+                    );
+                    let mut mc = *seg.mode;
+                    sys.aero
+                        .update_mode(&yc[N_STRUCT..], &ev.input, &mut mc, elapsed);
+                    track.segment(seg, tc);
+                    track.point(sys, &yc);
+                    hit = Some((yc, mc, tc));
+                    return false;
+                }
             }
-            track.segment(&y, &f, &y_old, &f_old, h);
-            track.point(sys, &y_old);
-            y = y_old;
-            f = f_old;
-            mode = mnew;
-            if changed {
-                main.set_mode(&mode);
-                l = stiff(sys, &mode);
-                full_rhs(sys, &y, &mode, &mut f);
-            }
-            continue;
-        }
-        // A switch inside the step, at the fraction `s` located on the Hermite interpolant.
-        let (s, m_ev) = bisect_mode(|s| {
-            let ys = hermite(n, &y, &f, &y_old, &f_old, h, s);
-            let m = updated(sys, &ys, &mode, s * h);
-            (signature(alpha10, &m) != sig0, m)
-        });
-        let m_ev = m_ev.unwrap_or(mnew);
-        // Split the step at the switch: the old mode up to it, the new one after it. (A
-        // second switch inside the same step is taken at the step's end, as in the
-        // simulation.)
-        let len = s * h;
-        let ye = Stepper::new(sys, len, Scheme::Etdrk4, &mode).step(&y, &n1, &mode);
-        let l_new = stiff(sys, &m_ev);
-        let mut fe = [0.0; MAX_STATES];
-        full_rhs(sys, &ye, &m_ev, &mut fe);
-        let mut n1e = [0.0; MAX_STATES];
-        for i in 0..n {
-            n1e[i] = fe[i] - l_new[i] * ye[i];
-        }
-        let y1 = if h - len > 1e-14 * h {
-            Stepper::new(sys, h - len, Scheme::Etdrk4, &m_ev).step(&ye, &n1e, &m_ev)
-        } else {
-            ye
-        };
-        if !y1[..n].iter().all(|v| v.is_finite())
-            || y1[1].abs() > MAX_PITCH
-            || y1[0].abs() > MAX_PLUNGE
-        {
-            return Err(FlowError::Diverged(t));
-        }
-        let rest = h - len;
-        let mut f1 = [0.0; MAX_STATES];
-        let ev1 = full_rhs(sys, &y1, &sys.aero.advance(&m_ev, rest), &mut f1);
-        let mut m_end = m_ev;
-        sys.aero
-            .update_mode(&y1[N_STRUCT..], &ev1.input, &mut m_end, rest);
-        if let Some(end) = crossing(
-            sys, section, t, &y, &f, &n1, &y1, &f1, &mode, h, &mut track, events,
-        ) {
-            return Ok(end);
-        }
-        track.segment(&y, &f, &y1, &f1, h);
-        track.point(sys, &y1);
-        y = y1;
-        mode = m_end;
-        main.set_mode(&mode);
-        l = stiff(sys, &mode);
-        full_rhs(sys, &y, &mode, &mut f);
-        events += 1;
+            track.segment(seg, seg.t1);
+            track.point(sys, seg.end_state);
+            true
+        },
+    );
+    let events = it.stats().events;
+    match res {
+        Err(stopped) => Err(FlowError::Diverged(stopped.t)),
+        Ok(_) => match hit {
+            Some((y, mode, time)) => Ok(FlowEnd {
+                y,
+                mode,
+                time,
+                events,
+                track,
+            }),
+            None if section.is_some() => Err(FlowError::NoCrossing),
+            None => Ok(FlowEnd {
+                y: *it.state(),
+                mode: *it.mode(),
+                time: it.time(),
+                events,
+                track,
+            }),
+        },
     }
-    if section.is_some() {
-        return Err(FlowError::NoCrossing);
-    }
-    Ok(FlowEnd {
-        y,
-        mode,
-        time: nsteps as f64 * h,
-        events,
-        track,
-    })
-}
-
-/// If the piece from `(ya, fa)` to `(yb, fb)` (length `len`, started at time `t` in `mode`,
-/// nonlinear part `n1` at its start) crosses the section upward, the state at the crossing.
-#[allow(clippy::too_many_arguments)]
-fn crossing(
-    sys: &Sys,
-    section: Option<(f64, f64)>,
-    t: f64,
-    ya: &StateVec,
-    fa: &StateVec,
-    n1: &StateVec,
-    yb: &StateVec,
-    fb: &StateVec,
-    mode: &AnyMode,
-    len: f64,
-    track: &mut Track,
-    events: usize,
-) -> Option<FlowEnd> {
-    let (c, tmin) = section?;
-    if !(ya[1] < c && yb[1] >= c && t + len >= tmin) {
-        return None;
-    }
-    let (s, _) = bisect(|s| hermite1(ya[1], len * fa[1], yb[1], len * fb[1], s) >= c);
-    let lc = s * len;
-    let stc = Stepper::new(sys, lc, Scheme::Etdrk4, mode);
-    let yc = stc.step(ya, n1, mode);
-    let mc = updated(sys, &yc, mode, lc);
-    let mut fc = [0.0; MAX_STATES];
-    full_rhs(sys, &yc, &sys.aero.advance(mode, lc), &mut fc);
-    track.segment(ya, fa, &yc, &fc, lc);
-    track.point(sys, &yc);
-    Some(FlowEnd {
-        y: yc,
-        mode: mc,
-        time: t + lc,
-        events,
-        track: *track,
-    })
-}
-
-/// Smallest `s` in (0, 1] with `test(s)` true, assuming `test(0)` false and `test(1)` true.
-fn bisect(mut test: impl FnMut(f64) -> bool) -> (f64, ()) {
-    let (mut lo, mut hi) = (0.0, 1.0);
-    for _ in 0..BISECT_ITERS {
-        if hi - lo < BISECT_TOL {
-            break;
-        }
-        let mid = 0.5 * (lo + hi);
-        if test(mid) {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
-    }
-    (hi, ())
-}
-
-/// [`bisect`] returning the mode found at the upper end.
-fn bisect_mode(mut test: impl FnMut(f64) -> (bool, AnyMode)) -> (f64, Option<AnyMode>) {
-    let (mut lo, mut hi) = (0.0, 1.0);
-    let mut m_hi = None;
-    for _ in 0..BISECT_ITERS {
-        if hi - lo < BISECT_TOL {
-            break;
-        }
-        let mid = 0.5 * (lo + hi);
-        let (sw, m) = test(mid);
-        if sw {
-            hi = mid;
-            m_hi = Some(m);
-        } else {
-            lo = mid;
-        }
-    }
-    (hi, m_hi)
 }

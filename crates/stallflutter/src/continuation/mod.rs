@@ -69,7 +69,10 @@ impl Model {
             start: Start::Auto,
             max_points: 400,
             max_flow_maps: 200_000,
-            dt_s: self.case().simulation.dt_s,
+            // The shooting's accuracy figures (docs/continuation.md) are for 1 ms; the case's
+            // simulation step (4 ms by default) is tuned for amplitudes, not for the Floquet
+            // multipliers of a finite-difference monodromy.
+            dt_s: self.case().simulation.dt_s.min(1e-3),
             initial_step: 0.01,
             min_step: 1e-5,
             max_step: 0.05,

@@ -47,12 +47,19 @@ fn dominant(sh: &Shooting<'_>, p: &Point) -> (Complex<f64>, StateVec) {
     let (mu, triv) = multipliers(&p.solved.jac, sh.n);
     let k = (0..mu.len()).find(|&i| i != triv).unwrap();
     let v = eigenvector(&m, mu[k]).unwrap();
+    // An eigenvector is defined up to a complex factor: rotate it so that its largest
+    // structural component is real (for a real multiplier the whole vector is then real up to
+    // rounding; its real part alone could otherwise be the rounding noise).
+    let big = (0..N_STRUCT)
+        .max_by(|&a, &b| (v[a].norm() / sh.scale[a]).total_cmp(&(v[b].norm() / sh.scale[b])))
+        .unwrap();
+    let rot = v[big].conj() / v[big].norm();
     let mut y = [0.0; MAX_STATES];
     let nrm = (0..N_STRUCT)
-        .map(|i| v[i].re.abs() / sh.scale[i])
+        .map(|i| (v[i] * rot).re.abs() / sh.scale[i])
         .fold(0.0, f64::max);
     for i in 0..sh.n {
-        y[i] = v[i].re / nrm;
+        y[i] = (v[i] * rot).re / nrm;
     }
     (mu[k], y)
 }
@@ -197,10 +204,13 @@ fn the_located_flow_map_is_continuous_where_the_step_boundary_map_jumps() {
     let sys = m.system(u, 0.0).unwrap();
     let steps = sh.steps.get();
     let h = period / steps as f64;
+    // The step-boundary map: the same integrator with the switches applied at step ends.
     let opt_sim = SimOptions {
         dt: h,
         duration: period,
         output_every: steps,
+        store_series: false,
+        event_location: false,
         ..SimOptions::default()
     };
     // Shift the initial state along the orbit (y0 + tau f(y0)) over two steps in 100
@@ -354,3 +364,4 @@ fn complex_multiplier_pair_of_a_stalled_orbit_equals_simulated_decay() {
     );
     assert!((z.norm() - mu.norm()).abs() < 0.03 * mu.norm());
 }
+
