@@ -68,7 +68,10 @@ fn benches(c: &mut Criterion) {
         ..DriverOptions::default()
     };
     c.bench_function("pitching_one_cycle_k0.1", |b| {
-        b.iter(|| naca.pitching(black_box(0.301), &motion, &one).expect("pitching"))
+        b.iter(|| {
+            naca.pitching(black_box(0.301), &motion, &one)
+                .expect("pitching")
+        })
     });
     c.bench_function("pitching_converged_k0.1", |b| {
         b.iter(|| {
@@ -85,7 +88,10 @@ fn benches(c: &mut Criterion) {
         ..DriverOptions::default()
     };
     c.bench_function("pitching_20s_k0.1", |b| {
-        b.iter(|| naca.pitching(black_box(0.3), &k01, &twenty).expect("pitching"))
+        b.iter(|| {
+            naca.pitching(black_box(0.3), &k01, &twenty)
+                .expect("pitching")
+        })
     });
 
     let mut group = c.benchmark_group("sweep");

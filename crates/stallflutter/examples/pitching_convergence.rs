@@ -46,8 +46,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let policies: Vec<(f64, f64, usize)> = if args.is_empty() {
         vec![
             (d.step_fraction, d.max_alpha_step_deg, d.min_steps_per_cycle),
-            (2.0 * d.step_fraction, 2.0 * d.max_alpha_step_deg, d.min_steps_per_cycle / 2),
-            (4.0 * d.step_fraction, 4.0 * d.max_alpha_step_deg, d.min_steps_per_cycle / 4),
+            (
+                2.0 * d.step_fraction,
+                2.0 * d.max_alpha_step_deg,
+                d.min_steps_per_cycle / 2,
+            ),
+            (
+                4.0 * d.step_fraction,
+                4.0 * d.max_alpha_step_deg,
+                d.min_steps_per_cycle / 4,
+            ),
         ]
     } else {
         args.iter()
@@ -55,8 +63,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 let v: Vec<&str> = a.split(':').collect();
                 (
                     v[0].parse().unwrap_or(d.step_fraction),
-                    v.get(1).and_then(|x| x.parse().ok()).unwrap_or(d.max_alpha_step_deg),
-                    v.get(2).and_then(|x| x.parse().ok()).unwrap_or(d.min_steps_per_cycle),
+                    v.get(1)
+                        .and_then(|x| x.parse().ok())
+                        .unwrap_or(d.max_alpha_step_deg),
+                    v.get(2)
+                        .and_then(|x| x.parse().ok())
+                        .unwrap_or(d.min_steps_per_cycle),
                 )
             })
             .collect()

@@ -17,5 +17,11 @@ fn main() {
     }
     ts.sort_by(f64::total_cmp);
     let s = last.unwrap();
-    println!("dt {dt} median {:.3} ms min {:.3} pp {:.5} {:?}", ts[ts.len() / 2], ts[0], s.summary.pitch_pp_deg, s.work);
+    println!(
+        "dt {dt} median {:.3} ms min {:.3} pp {:.5} {:?}",
+        ts[ts.len() / 2],
+        ts[0],
+        s.summary.pitch_pp_deg,
+        s.work
+    );
 }

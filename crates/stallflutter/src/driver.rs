@@ -226,7 +226,10 @@ impl DriverOptions {
         ] {
             if let Some(n) = v {
                 if !(16..=10_000_000).contains(&n) {
-                    return Err(Error::invalid(name, format!("must be in [16, 1e7], got {n}")));
+                    return Err(Error::invalid(
+                        name,
+                        format!("must be in [16, 1e7], got {n}"),
+                    ));
                 }
             }
         }
@@ -429,8 +432,6 @@ impl Kinematics {
         self.omega
     }
 
-
-
     /// Phase `phi = omega t - pi/2` (rad) at time `t` (s).
     pub fn phase(&self, t: f64) -> f64 {
         self.omega * t - 0.5 * PI
@@ -604,12 +605,10 @@ pub fn run_pitching<A: AeroModel>(
         RunLength::Cycles { cycles } => (cycles, cycles, None),
         RunLength::Duration { seconds } => {
             let c = (seconds / period + 1e-9).floor();
-            if c < 2.0 || c > 1e6 {
+            if !(2.0..=1e6).contains(&c) {
                 return Err(Error::invalid(
                     "driver.run.seconds",
-                    format!(
-                        "must hold 2 to 1e6 periods of {period:.4e} s, got {seconds} s"
-                    ),
+                    format!("must hold 2 to 1e6 periods of {period:.4e} s, got {seconds} s"),
                 ));
             }
             (c as usize, c as usize, Some(seconds))
@@ -736,7 +735,9 @@ pub fn run_pitching<A: AeroModel>(
         // The rest of a fixed duration after the last whole cycle (not reported).
         let n = aero.n_states();
         st.advance_to(seconds, |x| x[..n].iter().all(|v| v.is_finite()), |_| {})
-            .map_err(|_| Error::Numerical("non-finite aerodynamic state after the last cycle".into()))?;
+            .map_err(|_| {
+                Error::Numerical("non-finite aerodynamic state after the last cycle".into())
+            })?;
     }
     let summary = summarize(&cur[..nsteps], motion);
     Ok(PitchingCycle {

@@ -486,7 +486,7 @@ const COEF_CACHE: usize = 6;
 /// Exponential (ETDRK4) stepper with event location for a [`Hybrid`] system.
 ///
 /// Slaved stiff states are integrated as deviations from their quasi-steady values
-/// ([`Hybrid::offset`]); the state the stepper reports is always the system's own `y`.
+/// ([`Hybrid::evaluate`]); the state the stepper reports is always the system's own `y`.
 pub struct ExpStepper<S: Hybrid<N>, const N: usize> {
     sys: S,
     n: usize,
@@ -783,7 +783,9 @@ impl<S: Hybrid<N>, const N: usize> ExpStepper<S, N> {
             if !admissible(&att.y) {
                 return Err(Stopped { t: self.t });
             }
-            let ng = self.sys.guards(t0 + len, &att.y, &att.ev, &full, &mut att.g);
+            let ng = self
+                .sys
+                .guards(t0 + len, &att.y, &att.ev, &full, &mut att.g);
             let crossed = ng == self.ng
                 && (0..ng).any(|i| side(self.cur.g[i]) != side(att.g[i]))
                 && self.locate
@@ -852,12 +854,7 @@ impl<S: Hybrid<N>, const N: usize> ExpStepper<S, N> {
 
     /// Guard `i` on the dense output of `seg` at fraction `theta`, without a right-hand side
     /// (for guards that do not need the evaluation: the current one is passed stale).
-    fn guard_on_dense(
-        &self,
-        seg: &Segment<'_, S::Mode, S::Eval, N>,
-        theta: f64,
-        i: usize,
-    ) -> f64 {
+    fn guard_on_dense(&self, seg: &Segment<'_, S::Mode, S::Eval, N>, theta: f64, i: usize) -> f64 {
         let t = seg.t0 + theta * seg.len;
         let y = seg.state_at(t);
         let m = self.sys.advance_mode(seg.mode, theta * seg.len);
@@ -1190,7 +1187,6 @@ impl<'a, A: AeroModel> Integrator<'a, A> {
         self.stepper.set_slaved(on);
     }
 
-
     /// [`Integrator::advance_to`], stopping after the first interval for which `on_segment`
     /// returns false; returns whether `t_end` was reached.
     pub fn advance_until(
@@ -1328,7 +1324,9 @@ impl<A: AeroModel> Recorder<'_, A> {
             self.next += 1;
         }
         if seg.mode_changed {
-            let before = self.sys.diagnostics(seg.end_state, seg.mode, &seg.end_eval.input);
+            let before = self
+                .sys
+                .diagnostics(seg.end_state, seg.mode, &seg.end_eval.input);
             let after = self
                 .sys
                 .diagnostics(seg.end_state, seg.end_mode, &seg.end_eval.input);

@@ -478,7 +478,9 @@ impl Model {
         if opt.duration / opt.dt > 1e8 {
             return Err(Error::invalid("dt", "more than 1e8 steps requested"));
         }
-        if !(opt.sample_dt.is_finite() && opt.sample_dt > 0.0 && opt.duration / opt.sample_dt <= 1e8)
+        if !(opt.sample_dt.is_finite()
+            && opt.sample_dt > 0.0
+            && opt.duration / opt.sample_dt <= 1e8)
         {
             return Err(Error::invalid(
                 "sample_dt",

@@ -410,7 +410,11 @@ impl<A: AeroModel> Memo<'_, A> {
         branch: Branch,
     ) -> Result<(f64, f64, StateVec)> {
         let b = usize::from(branch == Branch::Second);
-        let k = match self.points.iter().position(|p| p.speed.to_bits() == u.to_bits()) {
+        let k = match self
+            .points
+            .iter()
+            .position(|p| p.speed.to_bits() == u.to_bits())
+        {
             Some(k) => k,
             None => {
                 let eq = equilibrium(&(self.make)(u), guess)?;

@@ -212,7 +212,10 @@ fn automatic_step_meets_the_accuracy_rule() {
             axis: 0.25,
         };
         let (dl, dm) = refinement_error(mach, &motion, &policy);
-        assert!(dl < 1e-3 && dm < 1e-3, "M {mach} k {k}: dCl {dl:.2e} dCm {dm:.2e}");
+        assert!(
+            dl < 1e-3 && dm < 1e-3,
+            "M {mach} k {k}: dCl {dl:.2e} dCm {dm:.2e}"
+        );
     }
     // The output samples every degree of phase (from the dense output) at 92 steps.
     let motion = PitchingMotion {
@@ -224,7 +227,10 @@ fn automatic_step_meets_the_accuracy_rule() {
     let c = model(AeroKind::Bl)
         .pitching(0.301, &motion, &DriverOptions::default())
         .unwrap();
-    assert_eq!((c.steps_per_cycle, c.integration_steps_per_cycle), (360, 92));
+    assert_eq!(
+        (c.steps_per_cycle, c.integration_steps_per_cycle),
+        (360, 92)
+    );
 }
 
 #[test]

@@ -61,7 +61,7 @@ pub(crate) fn signature(alpha10: f64, mode: &AnyMode) -> Option<Signature> {
             cv_active: m.cv_active,
             tf: m.tf.to_bits(),
             tv: m.tv.to_bits(),
-            alpha1_static: !(m.phase == FlowPhase::VortexShedding && !m.increasing),
+            alpha1_static: m.phase != FlowPhase::VortexShedding || m.increasing,
         }),
         #[allow(unreachable_patterns)]
         _ => None,

@@ -364,4 +364,3 @@ fn complex_multiplier_pair_of_a_stalled_orbit_equals_simulated_decay() {
     );
     assert!((z.norm() - mu.norm()).abs() < 0.03 * mu.norm());
 }
-
