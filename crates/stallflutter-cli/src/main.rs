@@ -1,10 +1,11 @@
 //! `stallflutter`: command-line front end of the stallflutter library.
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use clap::{Args, Parser, Subcommand};
-use serde_json::json;
 use stallflutter::aero::FlowPhase;
 use stallflutter::integrate::Simulation;
+use stallflutter::paper::Settings;
+use stallflutter::records::SimulationRecord;
 use stallflutter::sweep::{speed_range, BranchKind, SweepOptions};
 use stallflutter::{AeroKind, Case, Model};
 use std::io::IsTerminal;
@@ -12,9 +13,12 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 mod measured_cmd;
+mod output;
 mod pitching;
 mod plots;
 mod reproduce;
+
+use output::{create_dir, print_json, write_csv, write_json};
 
 #[derive(Parser)]
 #[command(
@@ -40,7 +44,8 @@ enum Command {
     Stability(StabilityArgs),
     /// Bifurcation diagram: settled response vs airspeed for each preset (up, down, fresh branches).
     Sweep(SweepArgs),
-    /// Regenerate every analysis of dos Santos et al. (2017): figures, CSV, summary.json, report.html.
+    /// Regenerate every analysis of dos Santos et al. (2017) on a case: figures, CSV,
+    /// summary.json, report.html; with --readings, the readings study (readings.csv).
     Reproduce(ReproduceArgs),
     /// Measured wind-tunnel signals: bifurcation diagram, spectra, Hopf onset estimate.
     Measured {
@@ -162,6 +167,9 @@ struct SweepArgs {
 
 #[derive(Args)]
 struct ReproduceArgs {
+    /// Case file (TOML) with its readings [conventions] and parameters; omitted = the embedded
+    /// dos Santos et al. (2017) case. The analyses use the `bl` and `bl-attached` models.
+    case: Option<PathBuf>,
     /// Output folder.
     #[arg(long, default_value = "reproduce-out")]
     out: PathBuf,
@@ -171,7 +179,12 @@ struct ReproduceArgs {
     /// Simulated duration per run (s).
     #[arg(long, default_value_t = 20.0)]
     duration: f64,
-    /// Print summary.json on stdout.
+    /// Run the readings study instead: the paper checks for every combination of A1 (2) x
+    /// A2 (2) x A3 (4) x A8 (2) applied to the case (32 readings); writes readings.csv and
+    /// readings.json into --out.
+    #[arg(long)]
+    readings: bool,
+    /// Print summary.json (or, with --readings, readings.json) on stdout.
     #[arg(long)]
     json: bool,
 }
@@ -327,21 +340,12 @@ fn flutter(a: FlutterArgs) -> Result<()> {
     } else {
         a.presets.clone()
     };
-    let mut results = Vec::new();
-    let mut rows = Vec::new();
-    for p in presets {
-        let p = check_preset(p)?;
-        let r = model.flutter(p)?;
-        let rec = r.record();
-        results.push(serde_json::to_value(&rec)?);
-        rows.push(rec);
+    for &p in &presets {
+        check_preset(p)?;
     }
+    let records = model.flutter_records(&presets)?;
     if a.common.json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&json!({ "results": results }))?
-        );
-        return Ok(());
+        return print_json(&records);
     }
     let method = if model.aero_kind() == AeroKind::Theodorsen {
         "p-k method"
@@ -356,7 +360,7 @@ fn flutter(a: FlutterArgs) -> Result<()> {
         "{:>10}  {:>12}  {:>10}  {:>10}  status",
         "preset deg", "U_F (m/s)", "U/(b w_t)", "f_F (Hz)"
     );
-    for r in rows {
+    for r in records.results {
         let (p, status, note) = (r.preset_deg, r.status, &r.note);
         match (r.flutter_speed_m_s, r.reduced_velocity, r.frequency_hz) {
             (Some(u), Some(v), Some(f)) => {
@@ -375,34 +379,15 @@ fn simulate(a: SimulateArgs) -> Result<()> {
     let model = model(&a.common)?;
     let speed = airspeed(&model, a.point.speed, a.point.reduced_velocity)?;
     let preset = check_preset(a.point.preset.unwrap_or(model.case().structure.preset_deg))?;
-    let mut opt = model.sim_options();
-    if let Some(d) = a.duration {
-        if !(d.is_finite() && d > 0.0) {
-            return Err(user(format!("--duration must be > 0 s, got {d}")));
-        }
-        opt.duration = d;
-    }
-    if let Some(dt) = a.dt {
-        if !(dt.is_finite() && dt > 0.0) {
-            return Err(user(format!("--dt must be > 0 s, got {dt}")));
-        }
-        opt.dt = dt;
-    }
-    if opt.dt > opt.duration {
-        return Err(user(format!(
-            "--dt ({} s) must not exceed the duration ({} s)",
-            opt.dt, opt.duration
-        )));
-    }
+    let opt = model.run_options(a.duration, a.dt)?;
     let sim = model.simulate(speed, preset, &opt)?;
-    let summary = serde_json::to_value(model.simulation_record(speed, preset, &opt, &sim))?;
+    let summary = model.simulation_record(speed, preset, &opt, &sim);
     let s = &sim.summary;
     if let Some(dir) = &a.out {
         write_outputs(dir, &sim, &summary)?;
     }
     if a.common.json {
-        println!("{}", serde_json::to_string_pretty(&summary)?);
-        return Ok(());
+        return print_json(&summary);
     }
     println!(
         "Simulation: U = {speed:.4} m/s (U/(b w_t) = {:.4}), preset {preset} deg, {} aerodynamics, dt = {} s, {} s",
@@ -443,16 +428,13 @@ fn simulate(a: SimulateArgs) -> Result<()> {
     Ok(())
 }
 
-fn write_outputs(dir: &Path, sim: &Simulation, summary: &serde_json::Value) -> Result<()> {
-    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-    let path = dir.join("timeseries.csv");
-    let mut w =
-        csv::Writer::from_path(&path).with_context(|| format!("writing {}", path.display()))?;
+fn write_outputs(dir: &Path, sim: &Simulation, summary: &SimulationRecord) -> Result<()> {
+    create_dir(dir)?;
     let ts = &sim.series;
     let cols = ts.columns();
     let mut header: Vec<&str> = cols.iter().map(|c| c.0).collect();
     header.push("flow_phase");
-    w.write_record(&header)?;
+    let mut rows = Vec::with_capacity(ts.len());
     for i in 0..ts.len() {
         let mut rec = Vec::with_capacity(header.len());
         for (name, col) in &cols {
@@ -463,13 +445,10 @@ fn write_outputs(dir: &Path, sim: &Simulation, summary: &serde_json::Value) -> R
             rec.push(format!("{v:.10e}"));
         }
         rec.push(FlowPhase::from_code(ts.phase[i]).as_str().to_string());
-        w.write_record(&rec)?;
+        rows.push(rec);
     }
-    w.flush()?;
-    let sp = dir.join("summary.json");
-    std::fs::write(&sp, serde_json::to_string_pretty(summary)? + "\n")
-        .with_context(|| format!("writing {}", sp.display()))?;
-    Ok(())
+    write_csv(&dir.join("timeseries.csv"), &header, &rows)?;
+    write_json(&dir.join("summary.json"), summary)
 }
 
 fn stability(a: StabilityArgs) -> Result<()> {
@@ -478,8 +457,7 @@ fn stability(a: StabilityArgs) -> Result<()> {
     let preset = check_preset(a.point.preset.unwrap_or(model.case().structure.preset_deg))?;
     let st = model.stability(speed, preset)?;
     if a.common.json {
-        println!("{}", serde_json::to_string_pretty(&st)?);
-        return Ok(());
+        return print_json(&st);
     }
     println!(
         "Equilibrium at U = {speed:.4} m/s, preset {preset} deg ({}): alpha = {:.4} deg, pitch = {:.4} deg, plunge hb = {:.6}",
@@ -530,45 +508,25 @@ fn sweep_cmd(a: SweepArgs) -> Result<()> {
     for &p in &presets {
         check_preset(p)?;
     }
-    model.system(hi, presets[0])?;
-    let mut sim = model.sim_options();
-    if let Some(d) = a.duration {
-        if !(d.is_finite() && d > sim.dt) {
-            return Err(user(format!(
-                "--duration must be > dt ({} s), got {d}",
-                sim.dt
-            )));
-        }
-        sim.duration = d;
-    }
-    let speeds = speed_range(lo, hi, step);
     let opt = SweepOptions {
-        speeds: speeds.clone(),
+        speeds: speed_range(lo, hi, step),
         presets: presets.clone(),
         branches: a.branches.clone(),
-        sim,
+        sim: model.run_options(a.duration, None)?,
     };
-    let n_fresh = a
-        .branches
-        .iter()
-        .filter(|b| **b == BranchKind::Fresh)
-        .count();
-    let n = (speeds.len() * presets.len() * (a.branches.len() - n_fresh + n_fresh)) as u64;
+    model.check_sweep(&opt)?;
+    let n = (opt.speeds.len() * presets.len() * a.branches.len()) as u64;
     let pb = reproduce::progress(n, "sweep", std::io::stderr().is_terminal());
-    let done = std::sync::atomic::AtomicU64::new(0);
-    let tick = || {
-        let k = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-        pb.set_position(k);
-    };
-    let rows = stallflutter::sweep::sweep(&model, &opt, &tick)?;
+    let record = model.sweep_record(&opt, &|| pb.inc(1))?;
     pb.finish_and_clear();
+    let rows = &record.points;
     if let Some(dir) = &a.out {
-        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-        reproduce::write_bifurcation_csv(&dir.join("bifurcation.csv"), &rows)?;
+        create_dir(dir)?;
+        reproduce::write_bifurcation_csv(&dir.join("bifurcation.csv"), rows)?;
         let mut panels = Vec::new();
         for &p in &presets {
             panels.extend(reproduce::bifurcation_panels(
-                &rows,
+                rows,
                 p,
                 &format!(" ({})", model.aero_kind().as_str()),
             ));
@@ -576,24 +534,7 @@ fn sweep_cmd(a: SweepArgs) -> Result<()> {
         plots::save(&dir.join("bifurcation"), &panels, 2)?;
     }
     if a.common.json {
-        let pts: Vec<serde_json::Value> = rows
-            .iter()
-            .map(|p| {
-                json!({
-                    "preset_deg": p.preset_deg, "speed_m_s": p.speed_m_s, "branch": p.branch.as_str(),
-                    "pitch_max_deg": p.pitch_max_deg, "pitch_min_deg": p.pitch_min_deg,
-                    "plunge_max_mm": p.plunge_max_mm, "plunge_min_mm": p.plunge_min_mm,
-                    "frequency_hz": p.frequency_hz, "response": p.response.as_str(),
-                })
-            })
-            .collect();
-        println!(
-            "{}",
-            serde_json::to_string_pretty(
-                &json!({"aero": model.aero_kind().as_str(), "points": pts})
-            )?
-        );
-        return Ok(());
+        return print_json(&record);
     }
     println!(
         "{:>8} {:>8} {:>6} {:>10} {:>10} {:>11} {:>11} {:>8}  response",
@@ -606,7 +547,7 @@ fn sweep_cmd(a: SweepArgs) -> Result<()> {
         "plunge min",
         "f (Hz)"
     );
-    for p in &rows {
+    for p in rows {
         println!(
             "{:>8.2} {:>8.3} {:>6} {:>10.3} {:>10.3} {:>11.3} {:>11.3} {:>8}  {}",
             p.preset_deg,
@@ -632,51 +573,83 @@ fn sweep_cmd(a: SweepArgs) -> Result<()> {
 }
 
 fn reproduce_cmd(a: ReproduceArgs) -> Result<()> {
-    if !(a.speed_step.is_finite() && a.speed_step >= 0.01) {
-        return Err(user(format!(
-            "--speed-step must be >= 0.01 m/s, got {}",
-            a.speed_step
-        )));
-    }
-    if !(a.duration.is_finite() && a.duration >= 2.0) {
-        return Err(user(format!(
-            "--duration must be >= 2 s, got {}",
-            a.duration
-        )));
-    }
-    let model = Model::new(&Case::dos_santos_2017())?;
+    let case = load_case(a.case.as_deref())?;
+    let source = match &a.case {
+        Some(p) => format!("case file {}", p.display()),
+        None => "the embedded case, `stallflutter case show`".to_string(),
+    };
+    let model = Model::new(&case)?;
+    let settings = Settings {
+        speed_step_m_s: a.speed_step,
+        duration_s: a.duration,
+        ..Settings::default()
+    };
+    settings.validate()?;
+    let bars = reproduce::Bars::new(std::io::stderr().is_terminal());
     let t0 = std::time::Instant::now();
-    let summary = reproduce::reproduce(
-        &model,
-        &a.out,
-        &reproduce::ReproduceOptions {
-            speed_step: a.speed_step,
-            duration: a.duration,
-            show_progress: std::io::stderr().is_terminal(),
-        },
-    )?;
-    if a.json {
-        println!("{}", serde_json::to_string_pretty(&summary)?);
+    if a.readings {
+        let study = stallflutter::paper::readings(&case, &settings, &bars)?;
+        bars.finish();
+        reproduce::write_readings(&a.out, &study)?;
+        if a.json {
+            return print_json(&study);
+        }
+        println!(
+            "Readings study of {} ({} readings) in {:.1} s; wrote {}/readings.csv",
+            source,
+            study.rows.len(),
+            t0.elapsed().as_secs_f64(),
+            a.out.display()
+        );
+        println!(
+            "{:>10} {:>11} {:>17} {:>14} {:>10} {:>8} {:>7}  agree",
+            "A1", "A2", "A3", "A8", "U_F (m/s)", "f_F (Hz)", "Uc/Uc0"
+        );
+        for (i, r) in study.rows.iter().enumerate() {
+            let f = |v: Option<f64>, d: usize| {
+                v.map(|x| format!("{x:.d$}")).unwrap_or_else(|| "-".into())
+            };
+            println!(
+                "{:>10} {:>11} {:>17} {:>14} {:>10} {:>8} {:>7}  {}/{}{}",
+                stallflutter::paper::serde_name(&r.plunge_length),
+                stallflutter::paper::serde_name(&r.plunge_stiffness),
+                stallflutter::paper::serde_name(&r.damping),
+                r.pitch_spring_reference.as_str(),
+                f(r.linear_flutter_speed_m_s, 3),
+                f(r.linear_flutter_frequency_hz, 3),
+                f(r.fig16_max_ratio, 3),
+                r.agreeing,
+                r.total,
+                if i == study.best { "  <- best" } else { "" }
+            );
+        }
         return Ok(());
     }
+    let rep = model.reproduce(&settings, &bars)?;
+    bars.finish();
+    reproduce::write_reproduction(&a.out, &rep, &source)?;
+    let summary = &rep.summary;
+    if a.json {
+        return print_json(summary);
+    }
     println!(
-        "Reproduced dos Santos et al. (2017) in {:.1} s; wrote {}/report.html",
+        "Reproduced dos Santos et al. (2017) on {} ({}) in {:.1} s; wrote {}/report.html",
+        summary.case.name,
+        source,
         t0.elapsed().as_secs_f64(),
         a.out.display()
     );
-    if let Some(cs) = summary["paper_checks"].as_array() {
-        for c in cs {
-            println!(
-                "  [{}] {} -- measured: {}",
-                if c["agrees"].as_bool().unwrap_or(false) {
-                    "agrees  "
-                } else {
-                    "DIFFERS "
-                },
-                c["statement"].as_str().unwrap_or(""),
-                c["measured"].as_str().unwrap_or("")
-            );
-        }
+    println!(
+        "  {} of {} statements of the paper agree",
+        summary.agreeing, summary.total
+    );
+    for c in &summary.paper_checks {
+        println!(
+            "  [{}] {} -- measured: {}",
+            if c.agrees { "agrees  " } else { "DIFFERS " },
+            c.statement,
+            c.measured
+        );
     }
     Ok(())
 }

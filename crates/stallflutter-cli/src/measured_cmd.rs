@@ -1,7 +1,7 @@
 //! `stallflutter measured ...` and `stallflutter identify ...`: measured wind-tunnel signals.
 
+use crate::output::write_csv;
 use crate::plots::{save, save_map, Line, Mark, Panel, Series};
-use crate::reproduce::write_csv;
 use crate::{load_case, user};
 use anyhow::{Context, Result};
 use clap::{Args, Subcommand, ValueEnum};

@@ -1,19 +1,16 @@
 //! `stallflutter pitching`: prescribed pitching motion, aerodynamic model alone, converged cycle,
 //! comparison with a measured frame (NASA TM-84245 CSV format).
 
+use crate::output::{create_dir, print_json, write_csv, write_json};
 use crate::plots::{save, Line, Mark, Panel, Series};
 use crate::user;
-use anyhow::{Context, Result};
+use anyhow::Result;
 use clap::Args;
-use serde_json::{json, Value};
-use stallflutter::driver::{
-    compare, CycleSample, DriverOptions, MeasuredFrame, PitchingCycle, PitchingMotion,
-};
+use stallflutter::driver::{CycleSample, DriverOptions, PitchingCycle, PitchingMotion};
+use stallflutter::measured::MeasuredFrame;
+use stallflutter::records::PitchingRecord;
 use stallflutter::{AeroKind, Case, Model};
 use std::path::{Path, PathBuf};
-
-/// The shipped NACA 0012, M = 0.3 case (default of `pitching`).
-pub const NACA0012_M03_TOML: &str = include_str!("../../../cases/naca0012-m03.toml");
 
 #[derive(Args)]
 pub struct PitchingArgs {
@@ -79,8 +76,7 @@ fn pick(flag: Option<f64>, header: Option<f64>, name: &str, key: &str) -> Result
 
 pub fn run(a: PitchingArgs) -> Result<()> {
     let case = match &a.case {
-        None => Case::from_toml_str(NACA0012_M03_TOML)
-            .map_err(|e| anyhow::anyhow!("shipped case naca0012-m03: {e}"))?,
+        None => Case::naca0012_m03(),
         Some(p) => crate::load_case(Some(p))?,
     };
     let mut model = Model::new(&case)?;
@@ -155,7 +151,7 @@ pub fn run(a: PitchingArgs) -> Result<()> {
         ..DriverOptions::default()
     };
     let t0 = std::time::Instant::now();
-    let cycle = model.pitching(mach, &motion, &opt)?;
+    let (cycle, summary) = model.pitching_record(mach, &motion, &opt, frame.as_ref())?;
     let elapsed = t0.elapsed().as_secs_f64();
     if !cycle.converged {
         eprintln!(
@@ -164,36 +160,13 @@ pub fn run(a: PitchingArgs) -> Result<()> {
             cycle.cycles, cycle.cycle_difference, opt.tolerance
         );
     }
-    let cmp = frame.as_ref().map(|f| compare(&cycle, f));
+    let cmp = summary.comparison.as_ref();
     let s = &cycle.summary;
-    let mut summary = json!({
-        "cl_max": s.cl_max,
-        "cl_min": s.cl_min,
-        "cm_min": s.cm_min,
-        "cycles": cycle.cycles,
-        "converged": cycle.converged,
-        "cycle_difference": cycle.cycle_difference,
-        "steps_per_cycle": cycle.steps_per_cycle,
-        "aero": model.aero_kind().as_str(),
-        "mach": mach,
-        "reduced_frequency": k,
-        "mean_deg": mean,
-        "amplitude_deg": amplitude,
-        "axis": a.axis,
-        "speed_m_s": cycle.speed_m_s,
-        "chord_m": cycle.chord_m,
-        "frequency_hz": cycle.omega_rad_s / (2.0 * std::f64::consts::PI),
-        "summary": serde_json::to_value(s)?,
-    });
-    if let Some(c) = &cmp {
-        summary["comparison"] = serde_json::to_value(c)?;
-    }
     if let Some(dir) = &a.out {
         write_outputs(dir, &cycle, frame.as_ref(), &summary, &model)?;
     }
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&summary)?);
-        return Ok(());
+        return print_json(&summary);
     }
     println!(
         "Pitching: M = {mach} (U = {:.3} m/s), k = {k}, alpha = {mean} + {amplitude} sin(phase) deg \
@@ -219,7 +192,7 @@ pub fn run(a: PitchingArgs) -> Result<()> {
         s.cl_min, s.cl_max, s.cl_mean, s.cm_min, s.cm_max, s.cm_mean, s.cd_max, s.cd_mean, s.cn_max,
         s.pitch_damping
     );
-    if let Some(c) = &cmp {
+    if let Some(c) = cmp {
         let f = |v: Option<f64>| v.map(|x| format!("{x:.4}")).unwrap_or_else(|| "-".into());
         println!(
             "  vs measured: Cl_max {:.4} (measured {}), Cm_min {:.4} (measured {})",
@@ -250,24 +223,25 @@ fn write_outputs(
     dir: &Path,
     cycle: &PitchingCycle,
     frame: Option<&MeasuredFrame>,
-    summary: &Value,
+    summary: &PitchingRecord,
     model: &Model,
 ) -> Result<()> {
-    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-    let path = dir.join("cycle.csv");
-    let mut w =
-        csv::Writer::from_path(&path).with_context(|| format!("writing {}", path.display()))?;
-    w.write_record(stallflutter::driver::CYCLE_COLUMNS)?;
-    for s in &cycle.samples {
-        let row = s.values();
-        let mut rec: Vec<String> = row.iter().map(|v| format!("{v:.10e}")).collect();
-        rec.push(s.flow_phase.as_str().to_string());
-        w.write_record(&rec)?;
-    }
-    w.flush()?;
-    let sp = dir.join("summary.json");
-    std::fs::write(&sp, serde_json::to_string_pretty(summary)? + "\n")
-        .with_context(|| format!("writing {}", sp.display()))?;
+    create_dir(dir)?;
+    let rows: Vec<Vec<String>> = cycle
+        .samples
+        .iter()
+        .map(|s| {
+            let mut rec: Vec<String> = s.values().iter().map(|v| format!("{v:.10e}")).collect();
+            rec.push(s.flow_phase.as_str().to_string());
+            rec
+        })
+        .collect();
+    write_csv(
+        &dir.join("cycle.csv"),
+        &stallflutter::driver::CYCLE_COLUMNS,
+        &rows,
+    )?;
+    write_json(&dir.join("summary.json"), summary)?;
 
     let m = &cycle.motion;
     let title = format!(

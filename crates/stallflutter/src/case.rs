@@ -2,7 +2,7 @@
 //! embedded dos Santos et al. (2017) case.
 //!
 //! Every table rejects unknown keys. See `docs/model.md` for the meaning of each convention
-//! (A1–A7) and `cases/dos-santos-2017.toml` for a complete, commented example.
+//! (A1–A8) and `cases/dos-santos-2017.toml` for a complete, commented example.
 
 use crate::aero::beddoes_leishman::{AlphaRate, BlParams, TauVReset, VortexLift};
 use crate::error::{check_finite, check_positive};
@@ -12,6 +12,10 @@ use serde::{Deserialize, Serialize};
 
 /// The dos Santos, Pereira & Marques (2017) case (paper Tables 1–2), as TOML.
 pub const DOS_SANTOS_2017_TOML: &str = include_str!("../../../cases/dos-santos-2017.toml");
+
+/// The NACA 0012 case at M = 0.3 of McAlister et al. (1982), NASA TM-84245
+/// (`cases/naca0012-m03.toml`): the default case of the prescribed-motion driver.
+pub const NACA0012_M03_TOML: &str = include_str!("../../../cases/naca0012-m03.toml");
 
 /// A complete case: structure, flow, aerodynamics, conventions and run settings.
 ///
@@ -38,7 +42,7 @@ pub struct Case {
     pub flow: FlowCase,
     /// Aerodynamic model and its parameters.
     pub aero: AeroCase,
-    /// Readings of the paper's ambiguous equations (A1–A6; A7 values live in `flow`/`aero`).
+    /// Readings of the paper's ambiguous equations (A1–A6, A8; A7 values live in `flow`/`aero`).
     #[serde(default)]
     pub conventions: Conventions,
     /// Time-simulation settings.
@@ -378,7 +382,30 @@ pub enum LiftTangential {
     AsPrinted,
 }
 
-/// The named readings of the ambiguous parts of the paper (spec A1–A6).
+/// A8: what the hardening pitch spring acts on (the pitch-stiffness term of Eq. 1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PitchSpringReference {
+    /// `r_t² w_t² F(tb)` as printed: the spring law acts on the structural pitch, neutral at
+    /// the preset (the preset only rotates the airfoil in the flow).
+    Structural,
+    /// `r_t² w_t² [F(tb + theta_p) − F(theta_p)]`: the spring is neutral at zero incidence and
+    /// pre-loaded to hold the preset, so the wind-off equilibrium is still `tb = 0` but the
+    /// tangent stiffness there is `F'(theta_p)` (for the paper's cubic, ×1.40 at 10°).
+    PresetLoaded,
+}
+
+impl PitchSpringReference {
+    /// Name as used in case files.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            PitchSpringReference::Structural => "structural",
+            PitchSpringReference::PresetLoaded => "preset-loaded",
+        }
+    }
+}
+
+/// The named readings of the ambiguous parts of the paper (spec A1–A6, A8).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Conventions {
@@ -403,6 +430,9 @@ pub struct Conventions {
     /// A6.
     #[serde(default = "d_lt")]
     pub lift_tangential: LiftTangential,
+    /// A8.
+    #[serde(default = "d_psr")]
+    pub pitch_spring_reference: PitchSpringReference,
 }
 
 fn d_pl() -> PlungeLength {
@@ -426,6 +456,9 @@ fn d_ar() -> AlphaRate {
 fn d_lt() -> LiftTangential {
     LiftTangential::Standard
 }
+fn d_psr() -> PitchSpringReference {
+    PitchSpringReference::Structural
+}
 
 impl Default for Conventions {
     fn default() -> Self {
@@ -437,6 +470,7 @@ impl Default for Conventions {
             tau_v_reset: d_tr(),
             alpha_rate: d_ar(),
             lift_tangential: d_lt(),
+            pitch_spring_reference: d_psr(),
         }
     }
 }
@@ -577,6 +611,13 @@ impl Case {
         Self::from_toml_str(DOS_SANTOS_2017_TOML).unwrap_or_else(|e| panic!("embedded case: {e}"))
     }
 
+    /// The shipped NACA 0012, M = 0.3 case ([`NACA0012_M03_TOML`]), the default case of the
+    /// prescribed-motion driver (`stallflutter pitching`, Python `stallflutter.pitching`).
+    pub fn naca0012_m03() -> Self {
+        // The embedded file is part of the build and covered by tests; failure is a bug.
+        Self::from_toml_str(NACA0012_M03_TOML).unwrap_or_else(|e| panic!("embedded case: {e}"))
+    }
+
     /// Parse and validate a case from TOML text.
     pub fn from_toml_str(text: &str) -> Result<Self> {
         let case: Case = toml::from_str(text).map_err(|e| Error::Parse(e.to_string()))?;
@@ -696,10 +737,11 @@ mod tests {
     use super::*;
 
     #[test]
-    fn embedded_case_parses_and_round_trips() {
-        let c = Case::dos_santos_2017();
-        let again = Case::from_toml_str(&c.to_toml_string()).unwrap();
-        assert_eq!(c, again);
+    fn embedded_cases_parse_and_round_trip() {
+        for c in [Case::dos_santos_2017(), Case::naca0012_m03()] {
+            let again = Case::from_toml_str(&c.to_toml_string()).unwrap();
+            assert_eq!(c, again);
+        }
     }
 
     #[test]

@@ -22,12 +22,16 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod aero;
+pub mod budget;
 pub mod case;
 pub mod driver;
 pub mod error;
 pub mod integrate;
 pub mod measured;
+pub mod paper;
+pub mod records;
 pub mod response;
+pub mod spring;
 pub mod stability;
 pub mod structure;
 pub mod sweep;
@@ -35,16 +39,19 @@ pub mod system;
 
 pub use case::{AeroKind, Case};
 pub use error::{Error, Result};
+pub use records::{FlutterRecord, FlutterReport, SimulationRecord};
 
 use aero::beddoes_leishman::{BeddoesLeishman, BlOptions, BlVariant};
 use aero::potential::{QuasiSteady, Wagner};
 use aero::theodorsen::{LiftDeficiency, PkSection};
 use aero::AnyAero;
-use case::{DampingScaling, LiftTangential, PlungeLength, PlungeStiffness};
+use case::{LiftTangential, PlungeLength};
 use integrate::{Initial, SimOptions, Simulation};
-use serde::Serialize;
-use stability::{Flutter, FlutterOptions, Stability};
+use measured::MeasuredFrame;
+use records::{FlutterRecords, PitchingRecord, SweepRecord};
+use stability::{FlutterOptions, Stability};
 use structure::Section;
+use sweep::{SweepOptions, SweepPoint};
 use system::System;
 
 /// A validated case turned into the model's equations.
@@ -56,187 +63,18 @@ pub struct Model {
     plunge_length: f64,
 }
 
-/// Result of a flutter search for one preset.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct FlutterReport {
-    /// Preset angle (deg).
-    pub preset_deg: f64,
-    /// Aerodynamic model used.
-    pub aero: &'static str,
-    /// Outcome.
-    pub outcome: Flutter,
-    /// Reference for the reduced velocity: `b w_t` (m/s).
-    pub b_omega_pitch_m_s: f64,
-}
-
-/// The flat, documented record of one flutter search (the CLI's and Python's JSON result).
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct FlutterRecord {
-    /// Preset angle (deg).
-    pub preset_deg: f64,
-    /// Aerodynamic model.
-    pub aero: &'static str,
-    /// `flutter`, `non-smooth` or `none`.
-    pub status: &'static str,
-    /// Flutter speed (m/s); `None` unless `status == "flutter"`.
-    pub flutter_speed_m_s: Option<f64>,
-    /// Reduced flutter velocity `U / (b w_t)`.
-    pub reduced_velocity: Option<f64>,
-    /// Flutter frequency (Hz).
-    pub frequency_hz: Option<f64>,
-    /// Explanation for `non-smooth` and `none`.
-    pub note: String,
-    /// The full outcome.
-    pub detail: Flutter,
-}
-
-/// The flat, documented summary of one simulation (the CLI's and Python's JSON summary).
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct SimulationRecord {
-    /// Airspeed (m/s).
-    pub speed_m_s: f64,
-    /// Reduced velocity `U / (b w_t)`.
-    pub reduced_velocity: f64,
-    /// Preset (deg).
-    pub preset_deg: f64,
-    /// Aerodynamic model.
-    pub aero: &'static str,
-    /// Time step (s).
-    pub dt_s: f64,
-    /// Requested duration (s).
-    pub duration_s: f64,
-    /// Simulated time (s); shorter than `duration_s` if the run diverged.
-    pub simulated_s: f64,
-    /// Response class.
-    pub response: &'static str,
-    /// Peak-to-peak structural pitch (deg).
-    pub pitch_pp_deg: f64,
-    /// Mean structural pitch (deg).
-    pub pitch_mean_deg: f64,
-    /// Maximum structural pitch (deg).
-    pub pitch_max_deg: f64,
-    /// Minimum structural pitch (deg).
-    pub pitch_min_deg: f64,
-    /// Peak-to-peak plunge (mm).
-    pub plunge_pp_mm: f64,
-    /// Mean plunge (mm).
-    pub plunge_mean_mm: f64,
-    /// Maximum plunge (mm).
-    pub plunge_max_mm: f64,
-    /// Minimum plunge (mm).
-    pub plunge_min_mm: f64,
-    /// Dominant frequency (Hz).
-    pub frequency_hz: Option<f64>,
-    /// Envelope growth rate (1/s).
-    pub growth_rate_per_s: Option<f64>,
-    /// Cycles in the summary window.
-    pub cycles: usize,
-    /// Summary window (s).
-    pub window_s: [f64; 2],
-}
-
-impl FlutterReport {
-    /// The flat record of this report.
-    pub fn record(&self) -> FlutterRecord {
-        let (status, note) = match &self.outcome {
-            Flutter::Flutter { .. } => ("flutter", String::new()),
-            Flutter::NonSmooth { reasons, .. } => ("non-smooth", reasons.join("; ")),
-            Flutter::None { speed_max_m_s } => (
-                "none",
-                format!("no complex pair crosses below {speed_max_m_s} m/s"),
-            ),
-        };
-        FlutterRecord {
-            preset_deg: self.preset_deg,
-            aero: self.aero,
-            status,
-            flutter_speed_m_s: self.speed_m_s(),
-            reduced_velocity: self.reduced_velocity(),
-            frequency_hz: self.frequency_hz(),
-            note,
-            detail: self.outcome.clone(),
-        }
-    }
-
-    /// Flutter speed (m/s) if the crossing is smooth.
-    pub fn speed_m_s(&self) -> Option<f64> {
-        match self.outcome {
-            Flutter::Flutter { speed_m_s, .. } => Some(speed_m_s),
-            _ => None,
-        }
-    }
-
-    /// Flutter frequency (Hz) if the crossing is smooth.
-    pub fn frequency_hz(&self) -> Option<f64> {
-        match self.outcome {
-            Flutter::Flutter { frequency_hz, .. } => Some(frequency_hz),
-            _ => None,
-        }
-    }
-
-    /// Reduced flutter velocity `U / (b w_t)`.
-    pub fn reduced_velocity(&self) -> Option<f64> {
-        self.speed_m_s().map(|u| u / self.b_omega_pitch_m_s)
-    }
-}
-
 impl Model {
     /// Build the model of a case (validated again here).
     pub fn new(case: &Case) -> Result<Self> {
         case.validate()?;
-        let s = &case.structure;
-        let conv = &case.conventions;
-        let chord = s.chord_m;
-        let b = 0.5 * chord;
-        let mu = 4.0 * s.airfoil_mass_kg
-            / (std::f64::consts::PI * case.flow.density_kg_m3 * chord * chord);
-        let mu_e = s.total_mass_kg / s.airfoil_mass_kg;
-        let r2 = s.radius_of_gyration * s.radius_of_gyration;
-        let mass = [[mu_e, s.cg_offset], [s.cg_offset, r2]];
-        let det = mass[0][0] * mass[1][1] - mass[0][1] * mass[1][0];
-        let mass_inv = [
-            [mass[1][1] / det, -mass[0][1] / det],
-            [-mass[1][0] / det, mass[0][0] / det],
-        ];
-        let d = s.damping;
-        let damping = match conv.damping {
-            DampingScaling::AsPrinted => d,
-            DampingScaling::PerAirfoilMass => d.map(|r| r.map(|v| v / s.airfoil_mass_kg)),
-            DampingScaling::PerTotalMass => d.map(|r| r.map(|v| v / s.total_mass_kg)),
-            DampingScaling::DimensionalSi => {
-                let ma = s.airfoil_mass_kg;
-                [
-                    [d[0][0] / ma, d[0][1] / (ma * b)],
-                    [d[1][0] / (ma * b), d[1][1] / (ma * b * b)],
-                ]
-            }
-        };
-        let wh2 = s.plunge_frequency_rad_s.powi(2);
-        let k_plunge = match conv.plunge_stiffness {
-            PlungeStiffness::AsPrinted => wh2,
-            PlungeStiffness::TotalMass => mu_e * wh2,
-        };
-        let section = Section {
-            chord,
-            mu,
-            mass,
-            mass_inv,
-            damping,
-            k_plunge,
-            k_pitch: r2 * s.pitch_frequency_rad_s.powi(2),
-            plunge_law: s.plunge_spring.clone(),
-            pitch_law: s.pitch_spring.clone(),
-            x_ea: s.elastic_axis,
-            omega_pitch: s.pitch_frequency_rad_s,
-        };
-        let plunge_length = match conv.plunge_length {
-            PlungeLength::Semichord => b,
-            PlungeLength::Chord => chord,
+        let plunge_length = match case.conventions.plunge_length {
+            PlungeLength::Semichord => 0.5 * case.structure.chord_m,
+            PlungeLength::Chord => case.structure.chord_m,
         };
         Ok(Self {
             case: case.clone(),
             kind: case.aero.model,
-            section,
+            section: Section::from_case(case),
             plunge_length,
         })
     }
@@ -257,7 +95,8 @@ impl Model {
         &self.case
     }
 
-    /// The structure in the form of Eq. 1.
+    /// The structure in the form of Eq. 1 at zero preset ([`Section::at_preset`] gives it at
+    /// another preset; it differs only for A8 `preset-loaded`).
     pub fn section(&self) -> &Section {
         &self.section
     }
@@ -309,12 +148,7 @@ impl Model {
     pub fn system(&self, speed: f64, preset_deg: f64) -> Result<System<AnyAero>> {
         let td = self.time_domain()?;
         self.check_speed(speed)?;
-        if !(preset_deg.is_finite() && preset_deg.abs() < 90.0) {
-            return Err(Error::invalid(
-                "preset",
-                format!("preset must be within (-90, 90) deg, got {preset_deg}"),
-            ));
-        }
+        check_preset(preset_deg)?;
         Ok(self.system_with(td, speed, preset_deg))
     }
 
@@ -387,7 +221,7 @@ impl Model {
 
     fn system_with(&self, td: TimeDomain, speed: f64, preset_deg: f64) -> System<AnyAero> {
         System {
-            section: self.section.clone(),
+            section: self.section.at_preset(preset_deg.to_radians()),
             aero: self.aero_at(td, speed),
             speed,
             preset: preset_deg.to_radians(),
@@ -399,15 +233,15 @@ impl Model {
     /// `preset_deg` (deg), with Theodorsen's `C(k)`: spring slopes at the static equilibrium
     /// (found with the quasi-steady model, whose static loads are Theodorsen's, `C(0) = 1`).
     pub fn pk_section(&self, speed: f64, preset_deg: f64) -> Result<PkSection> {
-        let s = &self.section;
         let sys = self.system_with(TimeDomain::QuasiSteady, speed, preset_deg);
         let eq = stability::equilibrium(&sys, None)?;
+        let s = &sys.section;
         Ok(PkSection {
             mass: s.mass,
             damping: s.damping,
             stiffness: [
                 [s.k_plunge * s.plunge_law.slope(eq.state[0]), 0.0],
-                [0.0, s.k_pitch * s.pitch_law.slope(eq.state[1])],
+                [0.0, s.k_pitch * s.pitch_spring_slope(eq.state[1])],
             ],
             mu: s.mu,
             semichord: s.semichord(),
@@ -436,24 +270,16 @@ impl Model {
         }
     }
 
+    /// The case's simulation options with the duration (s) and time step (s) replaced where
+    /// given, validated by [`budget::run_options`] (the one check of the CLI's `--duration` /
+    /// `--dt` and Python's `duration_s` / `dt_s`).
+    pub fn run_options(&self, duration: Option<f64>, dt: Option<f64>) -> Result<SimOptions> {
+        budget::run_options(self.sim_options(), duration, dt)
+    }
+
     /// Time simulation at `speed` (m/s) and `preset_deg` (deg).
     pub fn simulate(&self, speed: f64, preset_deg: f64, opt: &SimOptions) -> Result<Simulation> {
-        if !(opt.dt.is_finite()
-            && opt.dt > 0.0
-            && opt.duration.is_finite()
-            && opt.duration >= opt.dt)
-        {
-            return Err(Error::invalid(
-                "dt",
-                format!(
-                    "need 0 < dt <= duration, got dt = {} s, duration = {} s",
-                    opt.dt, opt.duration
-                ),
-            ));
-        }
-        if opt.duration / opt.dt > 1e8 {
-            return Err(Error::invalid("dt", "more than 1e8 steps requested"));
-        }
+        budget::check_run(opt)?;
         let sys = self.system(speed, preset_deg)?;
         Ok(integrate::simulate(&sys, opt))
     }
@@ -508,6 +334,85 @@ impl Model {
         }
     }
 
+    /// `flutter --json`: the flutter search at each preset (deg), in order.
+    pub fn flutter_records(&self, presets_deg: &[f64]) -> Result<FlutterRecords> {
+        let results = presets_deg
+            .iter()
+            .map(|&p| self.flutter(p).map(|r| r.record()))
+            .collect::<Result<Vec<_>>>()?;
+        Ok(FlutterRecords { results })
+    }
+
+    /// Check a sweep before running it: at least one airspeed, preset and branch; every
+    /// airspeed finite, > 0 and below Mach 0.7; every preset within (-90, 90) deg; the run
+    /// settings and the total work within [`budget`].
+    pub fn check_sweep(&self, opt: &SweepOptions) -> Result<()> {
+        if opt.speeds.is_empty() {
+            return Err(Error::invalid("speeds", "give at least one airspeed"));
+        }
+        if opt.presets.is_empty() {
+            return Err(Error::invalid("presets", "give at least one preset"));
+        }
+        if opt.branches.is_empty() {
+            return Err(Error::invalid(
+                "branches",
+                "give at least one branch (up, down or fresh)",
+            ));
+        }
+        for &u in &opt.speeds {
+            self.check_speed(u)?;
+        }
+        for &p in &opt.presets {
+            check_preset(p)?;
+        }
+        self.time_domain()?;
+        let runs = opt.speeds.len() * opt.presets.len() * opt.branches.len();
+        budget::check_command("sweep", runs, &opt.sim)
+    }
+
+    /// Bifurcation diagram(s) ([`sweep::sweep`]) after [`Model::check_sweep`]; `tick` is called
+    /// once per simulated point.
+    pub fn sweep(&self, opt: &SweepOptions, tick: &(dyn Fn() + Sync)) -> Result<Vec<SweepPoint>> {
+        self.check_sweep(opt)?;
+        sweep::sweep(self, opt, tick)
+    }
+
+    /// `sweep --json`: the bifurcation diagram as a record.
+    pub fn sweep_record(
+        &self,
+        opt: &SweepOptions,
+        tick: &(dyn Fn() + Sync),
+    ) -> Result<SweepRecord> {
+        Ok(SweepRecord {
+            aero: self.kind.as_str(),
+            points: self.sweep(opt, tick)?,
+        })
+    }
+
+    /// `pitching --json`: the converged cycle of [`Model::pitching`] and its record, with the
+    /// comparison against `frame` if given.
+    pub fn pitching_record(
+        &self,
+        mach: f64,
+        motion: &driver::PitchingMotion,
+        opt: &driver::DriverOptions,
+        frame: Option<&MeasuredFrame>,
+    ) -> Result<(driver::PitchingCycle, PitchingRecord)> {
+        let cycle = self.pitching(mach, motion, opt)?;
+        let cmp = frame.map(|f| measured::compare(&cycle, f));
+        let record = PitchingRecord::new(self.kind.as_str(), mach, &cycle, cmp);
+        Ok((cycle, record))
+    }
+
+    /// The reproduction of dos Santos et al. (2017) on this model's case ([`paper::reproduce`]).
+    pub fn reproduce(
+        &self,
+        settings: &paper::Settings,
+        progress: &dyn paper::Progress,
+    ) -> Result<paper::Reproduction> {
+        paper::reproduce(self, settings, progress)
+    }
+
     /// Flutter speed at preset `preset_deg` (deg) with the case's search settings.
     pub fn flutter(&self, preset_deg: f64) -> Result<FlutterReport> {
         self.flutter_with(preset_deg, &self.flutter_options())
@@ -517,12 +422,7 @@ impl Model {
     pub fn flutter_with(&self, preset_deg: f64, opt: &FlutterOptions) -> Result<FlutterReport> {
         self.check_speed(opt.speed_max)?;
         self.check_speed(opt.speed_min)?;
-        if !(preset_deg.is_finite() && preset_deg.abs() < 90.0) {
-            return Err(Error::invalid(
-                "preset",
-                format!("preset must be within (-90, 90) deg, got {preset_deg}"),
-            ));
-        }
+        check_preset(preset_deg)?;
         let outcome = if self.kind == AeroKind::Theodorsen {
             let make = |u: f64| self.pk_section(u, preset_deg);
             aero::theodorsen::pk_flutter(&make, opt)?
@@ -537,6 +437,18 @@ impl Model {
             outcome,
             b_omega_pitch_m_s: self.b_omega_pitch(),
         })
+    }
+}
+
+/// A preset (deg) must be finite and within (-90, 90) deg.
+fn check_preset(preset_deg: f64) -> Result<()> {
+    if preset_deg.is_finite() && preset_deg.abs() < 90.0 {
+        Ok(())
+    } else {
+        Err(Error::invalid(
+            "preset",
+            format!("preset must be within (-90, 90) deg, got {preset_deg}"),
+        ))
     }
 }
 

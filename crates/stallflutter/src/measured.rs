@@ -7,12 +7,20 @@
 //! non-finite value in a used column are dropped (and counted); records are resampled to a
 //! uniform step (the median step) by linear interpolation when the sampling is uneven by more
 //! than 1 %.
+//!
+//! Measured frames of a prescribed pitching motion (force and moment loops) and their
+//! comparison with a model cycle are in [`frame`].
 
 use crate::integrate::TimeSeries;
 use crate::response::{cycles, dominant_frequency, summarize, welch, ResponseClass, Summary};
 use crate::{Error, Result};
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
+
+pub mod frame;
+pub use frame::{
+    compare, interp_periodic, loop_to_phase, Comparison, FrameConditions, MeasuredFrame,
+};
 
 /// Unit of an angle column.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]

@@ -97,7 +97,7 @@ pub fn equilibrium<A: AeroModel>(
     }
     let (alpha, _) = sys.kinematics(&y);
     let mut nonsmooth = sys.aero.nonsmooth_at(&y[4..], alpha, &mode);
-    for k in sys.section.pitch_law.kinks() {
+    for k in sys.section.pitch_spring_kinks() {
         if (y[1] - k).abs() < 1e-9 {
             nonsmooth.push(format!("pitch spring kink at tb = {k} rad"));
         }
@@ -513,13 +513,14 @@ pub fn flutter_speed<A: AeroModel>(
 }
 
 /// Wind-off modes of the structure alone, linearised at the wind-off equilibrium
-/// (`hb = tb = 0`): eigenvalues of `[[0, I], [-M^-1 K, -M^-1 D]]`.
+/// (`hb = tb = 0`): eigenvalues of `[[0, I], [-M^-1 K, -M^-1 D]]` (with the pitch spring's
+/// tangent at the section's preset for A8 `preset-loaded`, [`crate::structure::Section::at_preset`]).
 pub fn wind_off_modes(section: &crate::structure::Section) -> (Vec<Mode>, Vec<f64>) {
     let mi = section.mass_inv;
     let d = section.damping;
     let k = [
         [section.k_plunge * section.plunge_law.slope(0.0), 0.0],
-        [0.0, section.k_pitch * section.pitch_law.slope(0.0)],
+        [0.0, section.k_pitch * section.pitch_spring_slope(0.0)],
     ];
     let mut a = DMatrix::zeros(4, 4);
     a[(0, 2)] = 1.0;

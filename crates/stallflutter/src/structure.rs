@@ -12,186 +12,17 @@
 //! ```
 //!
 //! Time is dimensional (s), so the damping entries are in 1/s and the stiffness entries in 1/s².
-//! The spring laws `P` and `F` are normalised so that `P(x) ~ x` and `F(x) ~ x` for small `x`
-//! (for the polynomial law, the linear coefficient is the user's to set).
+//! The spring laws `P` and `F` ([`SpringLaw`]) are normalised so that `P(x) ~ x` and `F(x) ~ x`
+//! for small `x` (for the polynomial law, the linear coefficient is the user's to set).
+//!
+//! [`Section::from_case`] builds Eq. 1 from a case with its readings of the paper's ambiguous
+//! entries: A2 (`k_h = w_h²` or `mu_e w_h²`), A3 (the units of `d_ij`) and A8 (what the pitch
+//! spring acts on: `F(tb)`, or `F(tb + theta_p) − F(theta_p)` for a spring neutral at zero
+//! incidence and pre-loaded to hold the preset; [`Section::at_preset`]).
 
-use serde::{Deserialize, Serialize};
-
-/// A restoring-force law `F(x)` of one degree of freedom, normalised by the linear stiffness.
-///
-/// `x` is the generalised coordinate (rad for pitch, semichords for plunge). Laws are odd in `x`
-/// unless the polynomial has even terms.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "law", rename_all = "kebab-case", deny_unknown_fields)]
-pub enum SpringLaw {
-    /// `F(x) = x`.
-    Linear,
-    /// `F(x) = sum_k c_k x^k` for `k = 1..=n`; `coefficients = [c_1, c_2, ..., c_n]`.
-    /// The paper's pitch spring is `[1, 0, 30.7/6.96]` (Fig. 4: `30.7 tb^3 + 6.96 tb` N m).
-    Polynomial {
-        /// Coefficients of `x^1, x^2, ...` (dimensionless once multiplied by the unit of `x`).
-        coefficients: Vec<f64>,
-    },
-    /// Freeplay of half-width `delta`: `F = 0` for `|x| <= delta`, `F = x - sign(x) delta` outside.
-    Freeplay {
-        /// Half-width of the free zone, in the unit of `x` (rad for pitch).
-        delta: f64,
-    },
-    /// Bilinear: slope 1 for `|x| <= breakpoint`, slope `outer_ratio` beyond.
-    Bilinear {
-        /// Breakpoint `|x|` where the slope changes (unit of `x`).
-        breakpoint: f64,
-        /// Stiffness ratio outside the breakpoint (dimensionless, >= 0).
-        outer_ratio: f64,
-    },
-    /// Piecewise-linear table `F(x_i) = f_i` (x strictly increasing), extrapolated linearly.
-    Tabulated {
-        /// Abscissae, strictly increasing (unit of `x`).
-        x: Vec<f64>,
-        /// Normalised restoring force at each abscissa.
-        f: Vec<f64>,
-    },
-}
-
-impl SpringLaw {
-    /// Normalised restoring force `F(x)`.
-    #[inline]
-    pub fn value(&self, x: f64) -> f64 {
-        match self {
-            SpringLaw::Linear => x,
-            SpringLaw::Polynomial { coefficients } => {
-                let mut acc = 0.0;
-                for &c in coefficients.iter().rev() {
-                    acc = acc * x + c;
-                }
-                acc * x
-            }
-            SpringLaw::Freeplay { delta } => {
-                if x > *delta {
-                    x - delta
-                } else if x < -delta {
-                    x + delta
-                } else {
-                    0.0
-                }
-            }
-            SpringLaw::Bilinear {
-                breakpoint,
-                outer_ratio,
-            } => {
-                if x.abs() <= *breakpoint {
-                    x
-                } else {
-                    x.signum() * (breakpoint + outer_ratio * (x.abs() - breakpoint))
-                }
-            }
-            SpringLaw::Tabulated { x: xs, f } => {
-                let i = table_segment(xs, x);
-                let s = (f[i + 1] - f[i]) / (xs[i + 1] - xs[i]);
-                f[i] + s * (x - xs[i])
-            }
-        }
-    }
-
-    /// Local slope `dF/dx` (right-hand slope at a kink).
-    pub fn slope(&self, x: f64) -> f64 {
-        match self {
-            SpringLaw::Linear => 1.0,
-            SpringLaw::Polynomial { coefficients } => {
-                let mut acc = 0.0;
-                for (k, &c) in coefficients.iter().enumerate().rev() {
-                    acc = acc * x + c * (k as f64 + 1.0);
-                }
-                acc
-            }
-            SpringLaw::Freeplay { delta } => {
-                if x.abs() > *delta {
-                    1.0
-                } else {
-                    0.0
-                }
-            }
-            SpringLaw::Bilinear {
-                breakpoint,
-                outer_ratio,
-            } => {
-                if x.abs() <= *breakpoint {
-                    1.0
-                } else {
-                    *outer_ratio
-                }
-            }
-            SpringLaw::Tabulated { x: xs, f } => {
-                let i = table_segment(xs, x);
-                (f[i + 1] - f[i]) / (xs[i + 1] - xs[i])
-            }
-        }
-    }
-
-    /// Kinks of the law (points where the slope jumps), in the unit of `x`.
-    pub fn kinks(&self) -> Vec<f64> {
-        match self {
-            SpringLaw::Linear | SpringLaw::Polynomial { .. } => Vec::new(),
-            SpringLaw::Freeplay { delta } => vec![-delta, *delta],
-            SpringLaw::Bilinear { breakpoint, .. } => vec![-breakpoint, *breakpoint],
-            SpringLaw::Tabulated { x, .. } => x[1..x.len() - 1].to_vec(),
-        }
-    }
-
-    /// Check the law's parameters; `field` names it in the message.
-    pub fn validate(&self, field: &str) -> Result<(), crate::Error> {
-        let bad = |reason: String| Err(crate::Error::invalid(field, reason));
-        match self {
-            SpringLaw::Linear => Ok(()),
-            SpringLaw::Polynomial { coefficients } => {
-                if coefficients.is_empty() {
-                    return bad("coefficients must not be empty".into());
-                }
-                if let Some(i) = coefficients.iter().position(|c| !c.is_finite()) {
-                    return bad(format!("coefficients[{i}] is not a finite number"));
-                }
-                if coefficients[0] <= 0.0 {
-                    return bad("the linear coefficient coefficients[0] must be > 0 (a stable wind-off equilibrium)".into());
-                }
-                Ok(())
-            }
-            SpringLaw::Freeplay { delta } => {
-                if !delta.is_finite() || *delta < 0.0 {
-                    return bad(format!("delta must be a finite number >= 0, got {delta}"));
-                }
-                Ok(())
-            }
-            SpringLaw::Bilinear {
-                breakpoint,
-                outer_ratio,
-            } => {
-                if !breakpoint.is_finite() || *breakpoint < 0.0 {
-                    return bad(format!(
-                        "breakpoint must be finite and >= 0, got {breakpoint}"
-                    ));
-                }
-                if !outer_ratio.is_finite() || *outer_ratio < 0.0 {
-                    return bad(format!(
-                        "outer_ratio must be finite and >= 0, got {outer_ratio}"
-                    ));
-                }
-                Ok(())
-            }
-            SpringLaw::Tabulated { x, f } => {
-                if x.len() < 2 || x.len() != f.len() {
-                    return bad("x and f must have the same length, at least 2".into());
-                }
-                if x.iter().chain(f.iter()).any(|v| !v.is_finite()) {
-                    return bad("x and f must be finite numbers".into());
-                }
-                if x.windows(2).any(|w| w[1] <= w[0]) {
-                    return bad("x must be strictly increasing".into());
-                }
-                Ok(())
-            }
-        }
-    }
-}
+use crate::case::{Case, DampingScaling, PitchSpringReference, PlungeStiffness};
+use crate::spring::integrate_law;
+pub use crate::spring::SpringLaw;
 
 /// The typical section in the nondimensional form of Eq. 1, ready to integrate.
 #[derive(Debug, Clone)]
@@ -212,8 +43,14 @@ pub struct Section {
     pub k_pitch: f64,
     /// Plunge spring law `P(hb)`.
     pub plunge_law: SpringLaw,
-    /// Pitch spring law `F(tb)`.
+    /// Pitch spring law `F`.
     pub pitch_law: SpringLaw,
+    /// Convention A8: what the pitch spring acts on.
+    pub pitch_reference: PitchSpringReference,
+    /// Argument offset `o` (rad) of the pitch spring: the pitch-stiffness term of Eq. 1 is
+    /// `r_t² w_t² [F(tb + o) − F(o)]`. Zero for A8 `structural`; the preset `theta_p` for
+    /// `preset-loaded` (set by [`Section::at_preset`]).
+    pub pitch_offset: f64,
     /// Elastic-axis position from the leading edge, fraction of chord.
     pub x_ea: f64,
     /// Pitch natural frequency `w_t` (rad/s), the reference for reduced velocity.
@@ -221,6 +58,75 @@ pub struct Section {
 }
 
 impl Section {
+    /// Eq. 1 of a (validated) case, with its readings A2, A3 and A8, at zero preset
+    /// ([`Section::at_preset`] gives the section at another preset):
+    ///
+    /// * `mu = 4 m_a / (pi rho c²)`, `mu_e = m_T / m_a`, mass matrix `[[mu_e, x_t], [x_t, r_t²]]`;
+    /// * damping (A3): `d` as printed, `d / m_a`, `d / m_T`, or SI (`d11/m_a`, `d12/(m_a b)`,
+    ///   `d21/(m_a b)`, `d22/(m_a b²)`);
+    /// * plunge stiffness (A2): `w_h²` or `mu_e w_h²`; pitch stiffness `r_t² w_t²`.
+    pub fn from_case(case: &Case) -> Self {
+        let s = &case.structure;
+        let conv = &case.conventions;
+        let chord = s.chord_m;
+        let b = 0.5 * chord;
+        let mu = 4.0 * s.airfoil_mass_kg
+            / (std::f64::consts::PI * case.flow.density_kg_m3 * chord * chord);
+        let mu_e = s.total_mass_kg / s.airfoil_mass_kg;
+        let r2 = s.radius_of_gyration * s.radius_of_gyration;
+        let mass = [[mu_e, s.cg_offset], [s.cg_offset, r2]];
+        let det = mass[0][0] * mass[1][1] - mass[0][1] * mass[1][0];
+        let mass_inv = [
+            [mass[1][1] / det, -mass[0][1] / det],
+            [-mass[1][0] / det, mass[0][0] / det],
+        ];
+        let d = s.damping;
+        let damping = match conv.damping {
+            DampingScaling::AsPrinted => d,
+            DampingScaling::PerAirfoilMass => d.map(|r| r.map(|v| v / s.airfoil_mass_kg)),
+            DampingScaling::PerTotalMass => d.map(|r| r.map(|v| v / s.total_mass_kg)),
+            DampingScaling::DimensionalSi => {
+                let ma = s.airfoil_mass_kg;
+                [
+                    [d[0][0] / ma, d[0][1] / (ma * b)],
+                    [d[1][0] / (ma * b), d[1][1] / (ma * b * b)],
+                ]
+            }
+        };
+        let wh2 = s.plunge_frequency_rad_s.powi(2);
+        let k_plunge = match conv.plunge_stiffness {
+            PlungeStiffness::AsPrinted => wh2,
+            PlungeStiffness::TotalMass => mu_e * wh2,
+        };
+        Section {
+            chord,
+            mu,
+            mass,
+            mass_inv,
+            damping,
+            k_plunge,
+            k_pitch: r2 * s.pitch_frequency_rad_s.powi(2),
+            plunge_law: s.plunge_spring.clone(),
+            pitch_law: s.pitch_spring.clone(),
+            pitch_reference: conv.pitch_spring_reference,
+            pitch_offset: 0.0,
+            x_ea: s.elastic_axis,
+            omega_pitch: s.pitch_frequency_rad_s,
+        }
+    }
+
+    /// The section at preset `theta_p` (rad): for A8 `preset-loaded` the pitch spring's
+    /// argument is offset by the preset ([`Section::pitch_offset`]); for `structural` the
+    /// section does not depend on the preset.
+    pub fn at_preset(&self, preset_rad: f64) -> Self {
+        let mut s = self.clone();
+        s.pitch_offset = match self.pitch_reference {
+            PitchSpringReference::Structural => 0.0,
+            PitchSpringReference::PresetLoaded => preset_rad,
+        };
+        s
+    }
+
     /// Semichord b = c/2 (m).
     #[inline]
     pub fn semichord(&self) -> f64 {
@@ -231,6 +137,32 @@ impl Section {
     #[inline]
     pub fn aero_factor(&self, speed: f64) -> f64 {
         4.0 * speed * speed / (self.mu * std::f64::consts::PI * self.chord * self.chord)
+    }
+
+    /// Normalised pitch restoring moment of Eq. 1 at structural pitch `tb` (rad):
+    /// `F(tb + o) − F(o)` with `o` = [`Section::pitch_offset`] (A8); `F(tb)` for `o = 0`.
+    #[inline]
+    pub fn pitch_spring(&self, tb: f64) -> f64 {
+        if self.pitch_offset == 0.0 {
+            self.pitch_law.value(tb)
+        } else {
+            self.pitch_law.value(tb + self.pitch_offset) - self.pitch_law.value(self.pitch_offset)
+        }
+    }
+
+    /// Tangent of [`Section::pitch_spring`] at `tb` (rad): `F'(tb + o)` (right-hand slope at a
+    /// kink). At the wind-off equilibrium `tb = 0` this is `F'(theta_p)` for A8 `preset-loaded`.
+    pub fn pitch_spring_slope(&self, tb: f64) -> f64 {
+        self.pitch_law.slope(tb + self.pitch_offset)
+    }
+
+    /// Kinks of [`Section::pitch_spring`] in `tb` (rad).
+    pub fn pitch_spring_kinks(&self) -> Vec<f64> {
+        self.pitch_law
+            .kinks()
+            .into_iter()
+            .map(|k| k - self.pitch_offset)
+            .collect()
     }
 
     /// Structural accelerations `[hb'', tb'']` (1/s², rad/s²) from displacements, rates and
@@ -251,8 +183,8 @@ impl Section {
         let q = self.aero_factor(speed);
         let r0 =
             -d[0][0] * hbd - d[0][1] * tbd - self.k_plunge * self.plunge_law.value(hb) - q * cl;
-        let r1 = -d[1][0] * hbd - d[1][1] * tbd - self.k_pitch * self.pitch_law.value(tb)
-            + 2.0 * q * cm_ea;
+        let r1 =
+            -d[1][0] * hbd - d[1][1] * tbd - self.k_pitch * self.pitch_spring(tb) + 2.0 * q * cm_ea;
         let mi = &self.mass_inv;
         [mi[0][0] * r0 + mi[0][1] * r1, mi[1][0] * r0 + mi[1][1] * r1]
     }
@@ -274,8 +206,8 @@ impl Section {
         let q = self.aero_factor(speed);
         let r0 =
             -d[0][0] * hbd - d[0][1] * tbd - self.k_plunge * self.plunge_law.value(hb) - q * cl;
-        let r1 = -d[1][0] * hbd - d[1][1] * tbd - self.k_pitch * self.pitch_law.value(tb)
-            + 2.0 * q * cm_ea;
+        let r1 =
+            -d[1][0] * hbd - d[1][1] * tbd - self.k_pitch * self.pitch_spring(tb) + 2.0 * q * cm_ea;
         let m = [
             [
                 self.mass[0][0] + q * added[0][0],
@@ -293,116 +225,63 @@ impl Section {
         ]
     }
 
-    /// Mechanical energy of the section (per unit `m_a b^2`, 1/s²): kinetic plus spring energy.
-    /// Conserved when damping and aerodynamics are off.
+    /// Mechanical energy of the section (per unit `m_a b^2`, 1/s²): kinetic plus spring energy
+    /// `k_h int_0^hb P + r_t² w_t² int_0^tb [F(s + o) − F(o)] ds`. Conserved when damping and
+    /// aerodynamics are off.
     pub fn energy(&self, hb: f64, tb: f64, hbd: f64, tbd: f64) -> f64 {
         let m = &self.mass;
         let kin = 0.5 * (m[0][0] * hbd * hbd + 2.0 * m[0][1] * hbd * tbd + m[1][1] * tbd * tbd);
-        kin + self.k_plunge * integrate_law(&self.plunge_law, hb)
-            + self.k_pitch * integrate_law(&self.pitch_law, tb)
+        let o = self.pitch_offset;
+        let pitch = if o == 0.0 {
+            integrate_law(&self.pitch_law, tb)
+        } else {
+            integrate_law(&self.pitch_law, tb + o)
+                - integrate_law(&self.pitch_law, o)
+                - self.pitch_law.value(o) * tb
+        };
+        kin + self.k_plunge * integrate_law(&self.plunge_law, hb) + self.k_pitch * pitch
     }
-}
-
-/// Index `i` of the table segment `[x_i, x_{i+1}]` used at `x` (end segments extrapolate).
-fn table_segment(xs: &[f64], x: f64) -> usize {
-    match xs.iter().position(|&xi| xi > x) {
-        Some(0) => 0,
-        Some(i) => i - 1,
-        None => xs.len() - 2,
-    }
-}
-
-/// `int_0^x F(s) ds`, by Gauss–Legendre on each smooth piece (exact for polynomials up to
-/// degree 9 per piece).
-fn integrate_law(law: &SpringLaw, x: f64) -> f64 {
-    if let SpringLaw::Polynomial { coefficients } = law {
-        return coefficients
-            .iter()
-            .enumerate()
-            .map(|(k, c)| c * x.powi(k as i32 + 2) / (k as f64 + 2.0))
-            .sum();
-    }
-    let mut pts = vec![0.0];
-    for k in law.kinks() {
-        if (k > 0.0 && k < x) || (k < 0.0 && k > x) {
-            pts.push(k);
-        }
-    }
-    pts.push(x);
-    pts.sort_by(|a, b| a.partial_cmp(b).unwrap_or(std::cmp::Ordering::Equal));
-    if x < 0.0 {
-        pts.reverse();
-    }
-    const G: [(f64, f64); 5] = [
-        (0.0, 0.568_888_888_888_889),
-        (-0.538_469_310_105_683, 0.478_628_670_499_366),
-        (0.538_469_310_105_683, 0.478_628_670_499_366),
-        (-0.906_179_845_938_664, 0.236_926_885_056_189),
-        (0.906_179_845_938_664, 0.236_926_885_056_189),
-    ];
-    let mut sum = 0.0;
-    for w in pts.windows(2) {
-        let (a, b) = (w[0], w[1]);
-        let (m, h) = (0.5 * (a + b), 0.5 * (b - a));
-        sum += G
-            .iter()
-            .map(|(t, wt)| wt * law.value(m + h * t))
-            .sum::<f64>()
-            * h;
-    }
-    sum
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::case::PitchSpringReference;
 
-    #[test]
-    fn polynomial_horner_matches_direct() {
-        let law = SpringLaw::Polynomial {
-            coefficients: vec![1.0, 0.5, 4.4],
-        };
-        let x = 0.3_f64;
-        let direct = x + 0.5 * x * x + 4.4 * x.powi(3);
-        assert!((law.value(x) - direct).abs() < 1e-15);
-        let slope = 1.0 + 2.0 * 0.5 * x + 3.0 * 4.4 * x * x;
-        assert!((law.slope(x) - slope).abs() < 1e-14);
+    fn paper(reference: PitchSpringReference) -> Section {
+        let mut case = Case::dos_santos_2017();
+        case.conventions.pitch_spring_reference = reference;
+        Section::from_case(&case)
     }
 
     #[test]
-    fn freeplay_and_bilinear_are_odd_and_continuous() {
-        for law in [
-            SpringLaw::Freeplay { delta: 0.02 },
-            SpringLaw::Bilinear {
-                breakpoint: 0.02,
-                outer_ratio: 3.0,
-            },
-        ] {
-            for &x in &[0.0, 0.01, 0.02, 0.05, 0.3] {
-                assert!((law.value(x) + law.value(-x)).abs() < 1e-15);
-            }
-            let e = 1e-12;
-            assert!((law.value(0.02 + e) - law.value(0.02 - e)).abs() < 1e-10);
-        }
+    fn preset_loaded_spring_is_stiffer_at_the_wind_off_equilibrium() {
+        let s = paper(PitchSpringReference::PresetLoaded);
+        let theta_p = 10f64.to_radians();
+        let at = s.at_preset(theta_p);
+        // Wind-off equilibrium still tb = 0, tangent stiffness F'(theta_p) = 1 + 3 (30.7/6.96) theta_p².
+        assert_eq!(at.pitch_spring(0.0), 0.0);
+        let expect = 1.0 + 3.0 * (30.7 / 6.96) * theta_p * theta_p;
+        assert!((at.pitch_spring_slope(0.0) - expect).abs() < 1e-12);
+        assert!((expect - 1.403).abs() < 1e-3, "x1.40 at 10 deg: {expect}");
+        // Central difference of the moment agrees with the slope.
+        let h = 1e-6;
+        let fd = (at.pitch_spring(h) - at.pitch_spring(-h)) / (2.0 * h);
+        assert!((fd - expect).abs() < 1e-8);
+        // Structural: neutral at the preset, slope 1.
+        let st = paper(PitchSpringReference::Structural).at_preset(theta_p);
+        assert_eq!(st.pitch_spring_slope(0.0), 1.0);
+        assert_eq!(st.pitch_spring(0.2), s.pitch_spring(0.2));
     }
 
     #[test]
-    fn tabulated_interpolates_and_extrapolates() {
-        let law = SpringLaw::Tabulated {
-            x: vec![-1.0, 0.0, 1.0],
-            f: vec![-2.0, 0.0, 1.0],
-        };
-        assert!((law.value(0.5) - 0.5).abs() < 1e-15);
-        assert!((law.value(-0.5) + 1.0).abs() < 1e-15);
-        assert!((law.value(2.0) - 2.0).abs() < 1e-15);
-        assert!((law.value(-2.0) + 4.0).abs() < 1e-15);
-    }
-
-    #[test]
-    fn spring_energy_integral_is_exact_for_kinked_laws() {
-        let law = SpringLaw::Freeplay { delta: 0.1 };
-        // int_0^0.5 (s - 0.1) ds over [0.1, 0.5] = 0.5 * 0.4^2
-        assert!((integrate_law(&law, 0.5) - 0.08).abs() < 1e-14);
-        assert!((integrate_law(&law, -0.5) - 0.08).abs() < 1e-14);
+    fn preset_loaded_energy_is_the_integral_of_the_moment() {
+        let s = paper(PitchSpringReference::PresetLoaded).at_preset(0.2);
+        let tb = 0.3;
+        // Simpson's rule on the cubic moment is exact.
+        let simpson =
+            tb / 6.0 * (s.pitch_spring(0.0) + 4.0 * s.pitch_spring(0.5 * tb) + s.pitch_spring(tb));
+        let e = s.energy(0.0, tb, 0.0, 0.0) / s.k_pitch;
+        assert!((e - simpson).abs() < 1e-14, "{e} {simpson}");
     }
 }
