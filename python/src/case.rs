@@ -2,10 +2,11 @@
 
 use crate::convert::{airspeed, model, preset, to_py};
 use crate::driver::{self, PitchingArgs, PyPitching};
-use crate::errors::{case_err, case_err_prefixed, run_err, schema_err};
+use crate::errors::{case_err, case_err_prefixed, os_error, run_err, schema_err};
+use crate::reproduce::{self, PyReproduction};
 use crate::simulation::PySimulation;
 use crate::sweep;
-use pyo3::exceptions::{PyFileNotFoundError, PyOSError, PyTypeError};
+use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyMapping, PyTuple};
 use stallflutter::{Case, Error};
@@ -31,25 +32,6 @@ use std::path::PathBuf;
 #[derive(Debug, Clone, PartialEq)]
 pub struct PyCase {
     pub(crate) inner: Case,
-}
-
-/// The `OSError` subclass Python's `open()` would raise for `e` on `path` (errno, message and
-/// `filename` set).
-pub(crate) fn os_error(py: Python<'_>, e: &std::io::Error, path: &str) -> PyErr {
-    let errno = e.raw_os_error();
-    let strerror = errno
-        .and_then(|n| {
-            py.import("os")
-                .and_then(|os| os.getattr("strerror")?.call1((n,))?.extract::<String>())
-                .ok()
-        })
-        .unwrap_or_else(|| e.to_string());
-    let args = (errno.unwrap_or(0), strerror, path.to_string());
-    match e.kind() {
-        std::io::ErrorKind::NotFound => PyFileNotFoundError::new_err(args),
-        // OSError picks the subclass (IsADirectoryError, PermissionError, ...) from errno.
-        _ => PyOSError::new_err(args),
-    }
 }
 
 impl PyCase {
@@ -82,7 +64,7 @@ impl PyCase {
     #[staticmethod]
     fn naca0012_m03() -> Self {
         Self {
-            inner: driver::naca0012_m03(),
+            inner: Case::naca0012_m03(),
         }
     }
 
@@ -239,13 +221,9 @@ impl PyCase {
         let m = model(py, &self.inner, aero)?;
         let speed = airspeed(py, &m, speed_m_s, reduced_velocity)?;
         let p = preset(&self.inner, preset_deg);
-        let mut opt = m.sim_options();
-        if let Some(d) = duration_s {
-            opt.duration = d;
-        }
-        if let Some(dt) = dt_s {
-            opt.dt = dt;
-        }
+        let opt = m
+            .run_options(duration_s, dt_s)
+            .map_err(|e| run_err(py, e))?;
         let (sim, record) = py
             .detach(|| {
                 let sim = m.simulate(speed, p, &opt)?;
@@ -340,9 +318,8 @@ impl PyCase {
         branches: Option<&Bound<'py, PyAny>>,
         duration_s: Option<f64>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let (kind, points) =
-            sweep::run(py, &self.inner, speeds, presets, aero, branches, duration_s)?;
-        sweep::record(py, kind, &points)
+        let record = sweep::run(py, &self.inner, speeds, presets, aero, branches, duration_s)?;
+        sweep::record(py, &record)
     }
 
     /// `sweep(...)` as columns: a dict of 1-D numpy arrays, one entry per point, in the
@@ -372,8 +349,8 @@ impl PyCase {
         branches: Option<&Bound<'py, PyAny>>,
         duration_s: Option<f64>,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let (_, points) = sweep::run(py, &self.inner, speeds, presets, aero, branches, duration_s)?;
-        sweep::arrays(py, &points)
+        let record = sweep::run(py, &self.inner, speeds, presets, aero, branches, duration_s)?;
+        sweep::arrays(py, &record.points)
     }
 
     /// Prescribed pitching motion on this case, aerodynamic model alone, as
@@ -426,6 +403,28 @@ impl PyCase {
                 max_cycles,
             },
         )
+    }
+
+    /// Every analysis of dos Santos et al. (2017) on this case, as `stallflutter reproduce
+    /// CASE`: `stallflutter.reproduce(case=self, **settings)` (see there).
+    #[pyo3(signature = (**settings), text_signature = "($self, **settings)")]
+    fn reproduce(
+        &self,
+        py: Python<'_>,
+        settings: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<PyReproduction> {
+        reproduce::run(py, &self.inner, settings)
+    }
+
+    /// The readings study on this case, as `stallflutter reproduce CASE --readings --json`:
+    /// `stallflutter.readings(case=self, **settings)` (see there).
+    #[pyo3(signature = (**settings), text_signature = "($self, **settings)")]
+    fn readings<'py>(
+        &self,
+        py: Python<'py>,
+        settings: Option<&Bound<'py, PyDict>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        reproduce::readings(py, &self.inner, settings)
     }
 
     fn __repr__(&self) -> String {

@@ -4,36 +4,28 @@
 //! Thin by design, like the rest of the binding: the arguments are resolved here exactly as the
 //! CLI's `pitching` resolves its flags (explicit values, else the `compare` file's header), the
 //! range checks are the library's ([`Model::pitching`], [`PitchingMotion::validate`],
-//! [`MeasuredFrame::parse`]), the library's driver and [`compare`] run with the GIL released,
-//! and the result is handed back as the CLI's `--json` object (`summary`) plus the cycle's
-//! samples as numpy columns (the columns of the CLI's `cycle.csv`).
+//! [`MeasuredFrame::parse`]), the library's driver and comparison
+//! ([`Model::pitching_record`](stallflutter::Model::pitching_record)) run with the GIL
+//! released, and the result is handed back as the library's `PitchingRecord` (`summary`, the
+//! CLI's `--json` object) plus the cycle's samples as numpy columns (the columns of the CLI's
+//! `cycle.csv`).
+//!
+//! The module-level function `stallflutter.pitching` is in [`crate::functions`].
 
-use crate::case::os_error;
 use crate::convert::{model, to_py};
-use crate::errors::{argument, run_err, run_err_prefixed};
+use crate::errors::{argument, os_error, run_err, run_err_prefixed};
 use crate::simulation::array;
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use serde_json::json;
-use stallflutter::driver::{
-    compare, CycleSample, DriverOptions, MeasuredFrame, PitchingCycle, PitchingMotion,
-};
+use stallflutter::driver::{CycleSample, DriverOptions, PitchingCycle, PitchingMotion};
+use stallflutter::measured::MeasuredFrame;
 use stallflutter::{Case, Error};
 use std::path::{Path, PathBuf};
-
-/// The shipped NACA 0012, M = 0.3 case (NASA TM-84245 conditions): the default case of the
-/// CLI's `pitching`, embedded from the same file.
-pub(crate) const NACA0012_M03_TOML: &str = include_str!("../../cases/naca0012-m03.toml");
 
 /// Names of the cycle's columns, in the column order of the CLI's `cycle.csv`
 /// (`pitching --out`): the fields of the library's `CycleSample`.
 pub(crate) const PITCHING_FIELDS: [&str; 14] = stallflutter::driver::CYCLE_COLUMNS;
-
-/// The shipped NACA 0012 M = 0.3 case, parsed.
-pub(crate) fn naca0012_m03() -> Case {
-    Case::from_toml_str(NACA0012_M03_TOML).expect("the embedded naca0012-m03 case is valid")
-}
 
 /// Arguments of a pitching run, as given from Python (`None` = not given).
 pub(crate) struct PitchingArgs<'a> {
@@ -126,42 +118,10 @@ pub(crate) fn run(py: Python<'_>, case: &Case, a: PitchingArgs<'_>) -> PyResult<
     };
     // Range checks (mach in (0, 0.7), finite motion, k in (0, 2], ...) are the library's and
     // happen before the run starts.
-    let (cycle, cmp) = py
-        .detach(|| {
-            let cycle = m.pitching(mach, &motion, &opt)?;
-            let cmp = frame.as_ref().map(|f| compare(&cycle, f));
-            Ok::<_, Error>((cycle, cmp))
-        })
+    let (cycle, record) = py
+        .detach(|| m.pitching_record(mach, &motion, &opt, frame.as_ref()))
         .map_err(|e| run_err(py, e))?;
-
-    // The object printed by `stallflutter pitching --json`, built as the CLI builds it.
-    let s = &cycle.summary;
-    let ser = |e: serde_json::Error| {
-        pyo3::exceptions::PyRuntimeError::new_err(format!("serializing a result: {e}"))
-    };
-    let mut summary = json!({
-        "cl_max": s.cl_max,
-        "cl_min": s.cl_min,
-        "cm_min": s.cm_min,
-        "cycles": cycle.cycles,
-        "converged": cycle.converged,
-        "cycle_difference": cycle.cycle_difference,
-        "steps_per_cycle": cycle.steps_per_cycle,
-        "aero": m.aero_kind().as_str(),
-        "mach": mach,
-        "reduced_frequency": k,
-        "mean_deg": mean,
-        "amplitude_deg": amplitude,
-        "axis": a.axis,
-        "speed_m_s": cycle.speed_m_s,
-        "chord_m": cycle.chord_m,
-        "frequency_hz": cycle.omega_rad_s / (2.0 * std::f64::consts::PI),
-        "summary": serde_json::to_value(s).map_err(ser)?,
-    });
-    if let Some(c) = &cmp {
-        summary["comparison"] = serde_json::to_value(c).map_err(ser)?;
-    }
-    PyPitching::new(py, cycle, to_py(py, &summary)?)
+    PyPitching::new(py, cycle, to_py(py, &record)?)
 }
 
 /// Result of `stallflutter.pitching` / `Case.pitching`: the converged cycle as read-only 1-D
@@ -269,89 +229,5 @@ impl PyPitching {
             s.get_item("reduced_frequency")?.repr()?,
             s.get_item("converged")?.repr()?,
         ))
-    }
-}
-
-/// Prescribed pitching motion, aerodynamic model alone (no structure), run to a converged
-/// periodic cycle, as `stallflutter pitching`.
-///
-/// The airfoil pitches as `theta = mean_deg + amplitude_deg * sin(phase)` (phase -90 deg =
-/// minimum incidence) about `axis` (fraction of chord from the leading edge) with reduced
-/// frequency `k = omega b / U` (`b` the semichord), at airspeed `U = mach * a` with the
-/// case's speed of sound `a` and chord. Only the chord, the speed of sound and `[aero]` of the
-/// case are used.
-///
-/// Args:
-///     mach: Mach number, in (0, 0.7).
-///     k: reduced frequency, in (0, 2].
-///     mean_deg: mean incidence (deg).
-///     amplitude_deg: amplitude (deg), >= 0, with `|mean_deg| + amplitude_deg < 90`.
-///     axis: pitch axis, fraction of chord from the leading edge, in [-1, 2].
-///     aero: `"bl"`, `"bl-attached"`, `"wagner"` or `"quasi-steady"` (`"theodorsen"` is
-///         for the flutter search only); `None` = the case's `[aero] model`.
-///     case: the `Case`; `None` = the shipped NACA 0012 M = 0.3 case
-///         (`Case.naca0012_m03()`, the CLI's default).
-///     compare: path of a measured frame (CSV in the NASA TM-84245 format: `# ...` header
-///         with `mach=`, `reduced_frequency=`, `alpha_mean_deg=`, `alpha_amplitude_deg=`,
-///         then `series,x,y`). Adds `summary["comparison"]`; `mach`, `k`, `mean_deg` and
-///         `amplitude_deg` given as `None` are taken from its header, like the CLI's flags.
-///     steps_per_cycle: steps per cycle, in [16, 1e7]; `None` = automatic.
-///     max_cycles: largest number of cycles, in [3, 10000].
-///
-/// Returns:
-///     `Pitching`: the cycle's samples as 1-D numpy arrays and `summary`, equal to the
-///     output of `stallflutter pitching ... --json` with the same arguments.
-///
-/// Raises:
-///     ArgumentError: a value out of range or not finite, an unknown `aero` (or
-///         `"theodorsen"`), a missing motion value, a `compare` file that is not a
-///         measured frame.
-///     FileNotFoundError: the `compare` file does not exist (other `OSError`s if it cannot
-///         be read).
-#[pyfunction]
-#[pyo3(
-    signature = (
-        mach = None,
-        k = None,
-        mean_deg = None,
-        amplitude_deg = None,
-        axis = 0.25,
-        aero = Some("bl"),
-        case = None,
-        compare = None,
-        steps_per_cycle = None,
-        max_cycles = 60,
-    ),
-    text_signature = "(mach=None, k=None, mean_deg=None, amplitude_deg=None, axis=0.25, \
-                      aero='bl', case=None, compare=None, steps_per_cycle=None, max_cycles=60)"
-)]
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn pitching(
-    py: Python<'_>,
-    mach: Option<f64>,
-    k: Option<f64>,
-    mean_deg: Option<f64>,
-    amplitude_deg: Option<f64>,
-    axis: f64,
-    aero: Option<&str>,
-    case: Option<PyRef<'_, crate::case::PyCase>>,
-    compare: Option<PathBuf>,
-    steps_per_cycle: Option<i64>,
-    max_cycles: i64,
-) -> PyResult<PyPitching> {
-    let args = PitchingArgs {
-        mach,
-        k,
-        mean_deg,
-        amplitude_deg,
-        axis,
-        aero,
-        compare,
-        steps_per_cycle,
-        max_cycles,
-    };
-    match case {
-        Some(c) => run(py, &c.inner, args),
-        None => run(py, &naca0012_m03(), args),
     }
 }

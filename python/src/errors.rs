@@ -114,3 +114,22 @@ pub(crate) fn run_err_prefixed(py: Python<'_>, e: Error, prefix: Option<&str>) -
 pub(crate) fn argument(py: Python<'_>, field: &str, reason: String) -> PyErr {
     run_err(py, Error::invalid(field, reason))
 }
+
+/// The `OSError` subclass Python's `open()` would raise for `e` on `path` (errno, message and
+/// `filename` set).
+pub(crate) fn os_error(py: Python<'_>, e: &std::io::Error, path: &str) -> PyErr {
+    let errno = e.raw_os_error();
+    let strerror = errno
+        .and_then(|n| {
+            py.import("os")
+                .and_then(|os| os.getattr("strerror")?.call1((n,))?.extract::<String>())
+                .ok()
+        })
+        .unwrap_or_else(|| e.to_string());
+    let args = (errno.unwrap_or(0), strerror, path.to_string());
+    match e.kind() {
+        std::io::ErrorKind::NotFound => pyo3::exceptions::PyFileNotFoundError::new_err(args),
+        // OSError picks the subclass (IsADirectoryError, PermissionError, ...) from errno.
+        _ => pyo3::exceptions::PyOSError::new_err(args),
+    }
+}

@@ -14,13 +14,22 @@
 //! * [`simulation`]: the `Simulation` result class (numpy time series + summary dict).
 //! * [`sweep`]: argument resolution and result conversion of `Case.sweep` /
 //!   `Case.sweep_arrays` (the library's bifurcation sweep, as the CLI's `sweep --json`).
-//! * [`driver`]: `stallflutter.pitching` / `Case.pitching`, the prescribed-motion driver (the
-//!   CLI's `pitching --json`), and the `Pitching` result class (numpy cycle + summary dict).
+//! * [`driver`]: `Case.pitching`, the prescribed-motion driver (the CLI's `pitching --json`),
+//!   and the `Pitching` result class (numpy cycle + summary dict).
+//! * [`reproduce`]: `Case.reproduce` / `Case.readings` (the CLI's `reproduce` and
+//!   `reproduce --readings`) and the `Reproduction` result class (summary dict + numpy data).
+//! * [`functions`]: the module-level functions `pitching`, `reproduce` and `readings` (the
+//!   `Case` methods on a default case).
+//!
+//! Imports go one way: `functions` -> `case` -> (`driver`, `reproduce`, `sweep`,
+//! `simulation`) -> (`convert`, `errors`).
 
 mod case;
 mod convert;
 mod driver;
 mod errors;
+mod functions;
+mod reproduce;
 mod simulation;
 mod sweep;
 
@@ -35,13 +44,17 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
         stallflutter::case::DOS_SANTOS_2017_TOML,
     )?;
     m.add("SERIES_FIELDS", simulation::SERIES_FIELDS.to_vec())?;
-    m.add("NACA0012_M03_TOML", driver::NACA0012_M03_TOML)?;
+    m.add("NACA0012_M03_TOML", stallflutter::case::NACA0012_M03_TOML)?;
     m.add("SWEEP_FIELDS", sweep::SWEEP_FIELDS.to_vec())?;
     m.add("PITCHING_FIELDS", driver::PITCHING_FIELDS.to_vec())?;
     errors::register(m)?;
     m.add_class::<case::PyCase>()?;
     m.add_class::<simulation::PySimulation>()?;
     m.add_class::<driver::PyPitching>()?;
-    m.add_function(wrap_pyfunction!(driver::pitching, m)?)?;
+    m.add_class::<reproduce::PyReproduction>()?;
+    m.add_function(wrap_pyfunction!(functions::pitching, m)?)?;
+    m.add_function(wrap_pyfunction!(functions::reproduce, m)?)?;
+    m.add_function(wrap_pyfunction!(functions::readings, m)?)?;
+    m.add("PAPER_CHECK_IDS", stallflutter::paper::CHECK_IDS.to_vec())?;
     Ok(())
 }

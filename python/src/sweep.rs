@@ -1,20 +1,20 @@
 //! `Case.sweep` / `Case.sweep_arrays`: bifurcation diagrams (the CLI's `sweep` subcommand).
 //!
 //! Thin by design, like the rest of the binding: the arguments are checked and resolved here
-//! (the same checks as the CLI's `sweep`, worded as `ArgumentError`s), the library's
-//! [`stallflutter::sweep::sweep`] runs with the GIL released (it spreads the runs over rayon
-//! threads), and its [`SweepPoint`]s are handed back either as the CLI's `--json` object or as
-//! numpy columns.
+//! (the range and work-budget checks are the library's, [`stallflutter::Model::check_sweep`],
+//! as for the CLI's `sweep`), the library's sweep runs with the GIL released (it spreads the
+//! runs over rayon threads), and its [`SweepRecord`] is handed back either as the CLI's
+//! `--json` object or as numpy columns.
 
-use crate::convert::{aero_kind, model, preset, to_py};
+use crate::convert::{model, preset, to_py};
 use crate::errors::{argument, run_err};
 use numpy::PyArray1;
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict, PyList, PyString};
-use serde::Serialize;
+use stallflutter::records::SweepRecord;
 use stallflutter::sweep::{BranchKind, SweepOptions, SweepPoint};
-use stallflutter::{AeroKind, Case};
+use stallflutter::Case;
 
 /// Names of the columns of `Case.sweep_arrays`, in order: the columns of the CLI's
 /// `bifurcation.csv` (`sweep --out`; the first nine are the keys of a point of
@@ -41,43 +41,6 @@ pub(crate) const SWEEP_FIELDS: [&str; 16] = {
         "plunge_pp_mm",
     ]
 };
-
-/// One point as the CLI's `sweep --json` prints it (the same fields, built the same way).
-#[derive(Serialize)]
-struct PointRecord {
-    preset_deg: f64,
-    speed_m_s: f64,
-    branch: &'static str,
-    pitch_max_deg: f64,
-    pitch_min_deg: f64,
-    plunge_max_mm: f64,
-    plunge_min_mm: f64,
-    frequency_hz: Option<f64>,
-    response: &'static str,
-}
-
-impl From<&SweepPoint> for PointRecord {
-    fn from(p: &SweepPoint) -> Self {
-        Self {
-            preset_deg: p.preset_deg,
-            speed_m_s: p.speed_m_s,
-            branch: p.branch.as_str(),
-            pitch_max_deg: p.pitch_max_deg,
-            pitch_min_deg: p.pitch_min_deg,
-            plunge_max_mm: p.plunge_max_mm,
-            plunge_min_mm: p.plunge_min_mm,
-            frequency_hz: p.frequency_hz,
-            response: p.response.as_str(),
-        }
-    }
-}
-
-/// The object printed by `stallflutter sweep --json`.
-#[derive(Serialize)]
-struct SweepRecord {
-    aero: &'static str,
-    points: Vec<PointRecord>,
-}
 
 /// `name`'s numbers: a number or an iterable of numbers (lists, tuples, numpy arrays, ...).
 /// Strings are refused (they are iterable, but never meant as numbers).
@@ -177,8 +140,8 @@ fn branches(py: Python<'_>, obj: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<Bran
 }
 
 /// Resolve the arguments as the CLI's `sweep` does and run the library's sweep with the GIL
-/// released. Returns the aerodynamic model used and the points in the library's order
-/// (preset as given, branch up/down/fresh, airspeed ascending).
+/// released. Returns the library's record: the aerodynamic model used and the points in the
+/// library's order (preset as given, branch up/down/fresh, airspeed ascending).
 pub(crate) fn run(
     py: Python<'_>,
     case: &Case,
@@ -187,94 +150,31 @@ pub(crate) fn run(
     aero: Option<&str>,
     branches_arg: Option<&Bound<'_, PyAny>>,
     duration_s: Option<f64>,
-) -> PyResult<(AeroKind, Vec<SweepPoint>)> {
-    let kind = aero_kind(py, case, aero)?;
+) -> PyResult<SweepRecord> {
     let m = model(py, case, aero)?;
-
     let speeds = numbers(speeds, "speeds")?;
-    if speeds.is_empty() {
-        return Err(argument(py, "speeds", "give at least one airspeed".into()));
-    }
-    if let Some((i, u)) = speeds
-        .iter()
-        .enumerate()
-        .find(|(_, u)| !(u.is_finite() && **u > 0.0))
-    {
-        return Err(argument(
-            py,
-            "speeds",
-            format!("airspeeds must be finite and > 0 m/s, got speeds[{i}] = {u}"),
-        ));
-    }
-
     let presets = match presets {
         None => vec![preset(case, None)],
         Some(p) => numbers(p, "presets")?,
     };
-    if presets.is_empty() {
-        return Err(argument(
-            py,
-            "presets",
-            "give at least one preset (or None for the case's preset)".into(),
-        ));
-    }
-
-    let branches = branches(py, branches_arg)?;
-
-    let mut sim = m.sim_options();
-    if let Some(d) = duration_s {
-        if !(d.is_finite() && d > sim.dt) {
-            return Err(argument(
-                py,
-                "duration",
-                format!("duration_s must be > dt ({} s), got {d}", sim.dt),
-            ));
-        }
-        if d / sim.dt > 1e8 {
-            return Err(argument(
-                py,
-                "duration",
-                format!(
-                    "duration_s = {d} s is more than 1e8 steps of dt = {} s",
-                    sim.dt
-                ),
-            ));
-        }
-        sim.duration = d;
-    }
-
-    // The library's range checks (preset within (-90, 90) deg, airspeed below Mach 0.7)
-    // before any run starts, as the CLI does.
-    let fastest = speeds.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    for &p in &presets {
-        m.system(fastest, p).map_err(|e| run_err(py, e))?;
-    }
-
     let opt = SweepOptions {
         speeds,
         presets,
-        branches,
-        sim,
+        branches: branches(py, branches_arg)?,
+        sim: m
+            .run_options(duration_s, None)
+            .map_err(|e| run_err(py, e))?,
     };
-    let points = py
-        .detach(|| stallflutter::sweep::sweep(&m, &opt, &|| {}))
-        .map_err(|e| run_err(py, e))?;
-    Ok((kind, points))
+    // The library's checks (airspeeds finite, > 0, below Mach 0.7; presets within (-90, 90)
+    // deg; the work budget) before any run starts, as in the CLI.
+    m.check_sweep(&opt).map_err(|e| run_err(py, e))?;
+    py.detach(|| m.sweep_record(&opt, &|| {}))
+        .map_err(|e| run_err(py, e))
 }
 
-/// The points as the CLI's `sweep --json` object: `{"aero": ..., "points": [...]}`.
-pub(crate) fn record<'py>(
-    py: Python<'py>,
-    kind: AeroKind,
-    points: &[SweepPoint],
-) -> PyResult<Bound<'py, PyAny>> {
-    to_py(
-        py,
-        &SweepRecord {
-            aero: kind.as_str(),
-            points: points.iter().map(PointRecord::from).collect(),
-        },
-    )
+/// The record as the CLI's `sweep --json` object: `{"aero": ..., "points": [...]}`.
+pub(crate) fn record<'py>(py: Python<'py>, record: &SweepRecord) -> PyResult<Bound<'py, PyAny>> {
+    to_py(py, record)
 }
 
 /// The points as columns: `{name: 1-D numpy array}` in the order of [`SWEEP_FIELDS`];

@@ -1,17 +1,16 @@
 //! `stallflutter measured ...` and `stallflutter identify ...`: measured wind-tunnel signals.
 
-use crate::output::write_csv;
+use crate::output::{create_dir, num, num_opt, print_json, write_csv};
 use crate::plots::{save, save_map, Line, Mark, Panel, Series};
 use crate::{load_case, user};
-use anyhow::{Context, Result};
+use anyhow::Result;
 use clap::{Args, Subcommand, ValueEnum};
-use serde_json::json;
-use stallflutter::case::DampingScaling;
 use stallflutter::measured::{
-    bifurcation, fit_spring, identify_modes, onset, parse_records, rayleigh_damping, spectra,
-    AngleUnit, ColumnMap, LengthUnit, Record, TimeUnit,
+    bifurcation, fit_spring, identify_modes, onset, parse_records, spectra_record, AngleUnit,
+    ColumnMap, DecayRecord, LengthUnit, MeasuredBifurcationRecord, Record, SpringFitRecord,
+    TimeUnit,
 };
-use stallflutter::sweep::{sweep, BranchKind, SweepOptions};
+use stallflutter::sweep::{BranchKind, SweepOptions};
 use stallflutter::Model;
 use std::path::{Path, PathBuf};
 
@@ -229,9 +228,12 @@ fn check_settle(s: f64) -> Result<()> {
 fn bifurcation_cmd(a: MeasuredArgs) -> Result<()> {
     check_settle(a.settle)?;
     let recs = load_records(&a.files, &a.columns)?;
-    let pts = bifurcation(&recs, a.settle);
+    let record = MeasuredBifurcationRecord {
+        points: bifurcation(&recs, a.settle),
+    };
+    let pts = &record.points;
     if let Some(dir) = &a.out {
-        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+        create_dir(dir)?;
         let rows: Vec<Vec<String>> = pts
             .iter()
             .map(|p| {
@@ -240,16 +242,14 @@ fn bifurcation_cmd(a: MeasuredArgs) -> Result<()> {
                     format!("{}", a.preset),
                     format!("{}", p.speed_m_s),
                     "measured".into(),
-                    format!("{:.8e}", s.pitch_max_deg),
-                    format!("{:.8e}", s.pitch_min_deg),
-                    format!("{:.8e}", s.plunge_max_mm),
-                    format!("{:.8e}", s.plunge_min_mm),
-                    s.frequency_hz
-                        .map(|f| format!("{f:.8e}"))
-                        .unwrap_or_default(),
+                    num(s.pitch_max_deg),
+                    num(s.pitch_min_deg),
+                    num(s.plunge_max_mm),
+                    num(s.plunge_min_mm),
+                    num_opt(s.frequency_hz),
                     s.response.as_str().into(),
-                    format!("{:.8e}", s.pitch_mean_deg),
-                    format!("{:.8e}", s.plunge_mean_mm),
+                    num(s.pitch_mean_deg),
+                    num(s.plunge_mean_mm),
                     p.harmonics
                         .iter()
                         .map(|h| format!("{h:.4e}"))
@@ -326,7 +326,7 @@ fn bifurcation_cmd(a: MeasuredArgs) -> Result<()> {
                 branches: vec![BranchKind::Fresh],
                 sim: model.sim_options(),
             };
-            let rows = sweep(&model, &opt, &|| {})?;
+            let rows = model.sweep(&opt, &|| {})?;
             let m = |f: &dyn Fn(&stallflutter::sweep::SweepPoint) -> f64| -> Vec<(f64, f64)> {
                 rows.iter().map(|p| (p.speed_m_s, f(p))).collect()
             };
@@ -362,17 +362,13 @@ fn bifurcation_cmd(a: MeasuredArgs) -> Result<()> {
         save(&dir.join("bifurcation"), &[pitch, plunge], 2)?;
     }
     if a.json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&json!({ "points": pts }))?
-        );
-        return Ok(());
+        return print_json(&record);
     }
     println!(
         "{:>8} {:>10} {:>10} {:>11} {:>11} {:>8}  response",
         "U (m/s)", "pitch max", "pitch min", "plunge max", "plunge min", "f (Hz)"
     );
-    for p in &pts {
+    for p in pts {
         let s = &p.summary;
         println!(
             "{:>8.3} {:>10.3} {:>10.3} {:>11.3} {:>11.3} {:>8}  {}",
@@ -397,27 +393,16 @@ fn spectra_cmd(a: MeasuredArgs) -> Result<()> {
         .out
         .clone()
         .ok_or_else(|| user("give --out DIR for the spectra"))?;
-    std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
-    let mut zp = Vec::new();
-    let mut zh = Vec::new();
+    create_dir(&dir)?;
+    let record = spectra_record(&recs, a.settle, 8.0, 20.0);
     let mut rows = Vec::new();
-    let mut fgrid: Vec<f64> = Vec::new();
-    let fmax = 20.0;
-    for r in &recs {
-        let (f, pp, ph) = spectra(r, a.settle, 8.0);
-        let k = f.partition_point(|&x| x <= fmax);
-        if fgrid.is_empty() || fgrid.len() != k {
-            fgrid = f[..k].to_vec();
-        }
-        let lg = |v: f64| if v > 0.0 { v.log10().max(-12.0) } else { -12.0 };
-        zp.push(pp[..k].iter().map(|&v| lg(v)).collect::<Vec<_>>());
-        zh.push(ph[..k].iter().map(|&v| lg(v)).collect::<Vec<_>>());
-        for i in 0..k {
+    for sp in &record.spectra {
+        for i in 0..sp.frequency_hz.len() {
             rows.push(vec![
-                format!("{}", r.speed_m_s),
-                format!("{:.8e}", f[i]),
-                format!("{:.8e}", pp[i]),
-                format!("{:.8e}", ph[i]),
+                format!("{}", sp.speed_m_s),
+                num(sp.frequency_hz[i]),
+                num(sp.psd_pitch_deg2_per_hz[i]),
+                num(sp.psd_plunge_mm2_per_hz[i]),
             ]);
         }
     }
@@ -431,20 +416,33 @@ fn spectra_cmd(a: MeasuredArgs) -> Result<()> {
         ],
         &rows,
     )?;
-    let n = zp.iter().map(|z| z.len()).min().unwrap_or(0);
-    let ys: Vec<f64> = recs.iter().map(|r| r.speed_m_s).collect();
+    // The maps share the shortest frequency grid of the records.
+    let n = record
+        .spectra
+        .iter()
+        .map(|s| s.frequency_hz.len())
+        .min()
+        .unwrap_or(0);
+    let ys: Vec<f64> = record.spectra.iter().map(|s| s.speed_m_s).collect();
     if n > 1 && ys.len() > 1 {
-        let zp: Vec<Vec<f64>> = zp.into_iter().map(|z| z[..n].to_vec()).collect();
-        let zh: Vec<Vec<f64>> = zh.into_iter().map(|z| z[..n].to_vec()).collect();
+        let lg = |v: f64| if v > 0.0 { v.log10().max(-12.0) } else { -12.0 };
+        let map = |f: fn(&stallflutter::measured::RecordSpectrum) -> &[f64]| -> Vec<Vec<f64>> {
+            record
+                .spectra
+                .iter()
+                .map(|s| f(s)[..n].iter().map(|&v| lg(v)).collect())
+                .collect()
+        };
+        let grid = &record.spectra[0].frequency_hz[..n];
         save_map(
             &dir.join("pitch_spectra"),
             "Measured pitch PSD",
             "frequency (Hz)",
             "airspeed U (m/s)",
             "log10 PSD (deg^2/Hz)",
-            &fgrid[..n],
+            grid,
             &ys,
-            &zp,
+            &map(|s| &s.psd_pitch_deg2_per_hz),
         )?;
         save_map(
             &dir.join("plunge_spectra"),
@@ -452,16 +450,13 @@ fn spectra_cmd(a: MeasuredArgs) -> Result<()> {
             "frequency (Hz)",
             "airspeed U (m/s)",
             "log10 PSD (mm^2/Hz)",
-            &fgrid[..n],
+            grid,
             &ys,
-            &zh,
+            &map(|s| &s.psd_plunge_mm2_per_hz),
         )?;
     }
     if a.json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&json!({"records": recs.len(), "out": dir}))?
-        );
+        print_json(&record)?;
     } else {
         println!(
             "wrote {}/spectra.csv, pitch_spectra.svg/.png, plunge_spectra.svg/.png ({} airspeeds)",
@@ -477,7 +472,7 @@ fn onset_cmd(a: MeasuredArgs) -> Result<()> {
     let recs = load_records(&a.files, &a.columns)?;
     let est = onset(&recs, a.settle, 3, 0.5);
     if let Some(dir) = &a.out {
-        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+        create_dir(dir)?;
         let amp: Vec<(f64, f64)> = est
             .amplitude_points
             .iter()
@@ -509,8 +504,7 @@ fn onset_cmd(a: MeasuredArgs) -> Result<()> {
         )?;
     }
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&est)?);
-        return Ok(());
+        return print_json(&est);
     }
     let f = |v: Option<f64>| v.map(|x| format!("{x:.3}")).unwrap_or("-".into());
     println!("Hopf onset from {} records", recs.len());
@@ -587,40 +581,18 @@ fn read_columns(path: &Path, names: &[&str]) -> Result<Vec<Vec<f64>>> {
 
 fn spring_cmd(a: SpringArgs) -> Result<()> {
     let cols = read_columns(&a.file, &[&a.x, &a.f])?;
-    let fit = fit_spring(&cols[0], &cols[1], &a.powers).map_err(|e| user(e.to_string()))?;
-    let k1 = a
-        .powers
-        .iter()
-        .position(|&p| p == 1)
-        .map(|i| fit.coefficients[i]);
-    let fragment = k1.filter(|k| *k > 0.0).map(|k1| {
-        let maxp = *a.powers.iter().max().unwrap_or(&1) as usize;
-        let mut c = vec![0.0; maxp];
-        for (p, v) in a.powers.iter().zip(&fit.coefficients) {
-            if *p >= 1 {
-                c[*p as usize - 1] = v / k1;
-            }
-        }
-        format!(
-            "[structure.pitch_spring]   # or plunge_spring; linear stiffness {k1:.6} (unit of F per unit of x)\nlaw = \"polynomial\"\ncoefficients = [{}]",
-            c.iter().map(|v| format!("{v:.8}")).collect::<Vec<_>>().join(", ")
-        )
-    });
+    let record = SpringFitRecord::new(
+        fit_spring(&cols[0], &cols[1], &a.powers).map_err(|e| user(e.to_string()))?,
+    );
+    let fit = &record.fit;
     if let Some(dir) = &a.out {
-        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+        create_dir(dir)?;
         let xmin = cols[0].iter().copied().fold(f64::INFINITY, f64::min);
         let xmax = cols[0].iter().copied().fold(f64::NEG_INFINITY, f64::max);
         let curve: Vec<(f64, f64)> = (0..=200)
             .map(|i| {
                 let x = xmin + (xmax - xmin) * i as f64 / 200.0;
-                (
-                    x,
-                    a.powers
-                        .iter()
-                        .zip(&fit.coefficients)
-                        .map(|(p, c)| c * x.powi(*p as i32))
-                        .sum(),
-                )
+                (x, fit.value(x))
             })
             .collect();
         let data: Vec<(f64, f64)> = cols[0]
@@ -656,11 +628,7 @@ fn spring_cmd(a: SpringArgs) -> Result<()> {
         )?;
     }
     if a.json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&json!({"fit": fit, "case_fragment": fragment}))?
-        );
-        return Ok(());
+        return print_json(&record);
     }
     println!(
         "F(x) = {}",
@@ -677,7 +645,7 @@ fn spring_cmd(a: SpringArgs) -> Result<()> {
         fit.r_squared,
         cols[0].len()
     );
-    if let Some(fr) = fragment {
+    if let Some(fr) = &record.case_fragment {
         println!("\n{fr}");
     }
     Ok(())
@@ -708,50 +676,10 @@ fn decay_cmd(a: DecayArgs) -> Result<()> {
         a.fmax,
     )
     .map_err(|e| user(e.to_string()))?;
-    let mut out = json!({"modes": modes});
-    let mut fragment = None;
-    if let Some(model) = case_model(&a.case)? {
-        if modes.len() >= 2 {
-            let s = model.section();
-            let k = [[s.k_plunge, 0.0], [0.0, s.k_pitch]];
-            let (alpha, beta, c) = rayleigh_damping(s.mass, k, &[modes[0], modes[1]]);
-            let st = &model.case().structure;
-            let b = 0.5 * st.chord_m;
-            let (ma, mt) = (st.airfoil_mass_kg, st.total_mass_kg);
-            // Back to the case file's damping convention (A3).
-            let scale = |i: usize, j: usize| match model.case().conventions.damping {
-                DampingScaling::AsPrinted => 1.0,
-                DampingScaling::PerAirfoilMass => ma,
-                DampingScaling::PerTotalMass => mt,
-                DampingScaling::DimensionalSi => {
-                    ma * if i == j {
-                        if i == 0 {
-                            1.0
-                        } else {
-                            b * b
-                        }
-                    } else {
-                        b
-                    }
-                }
-            };
-            let d = [
-                [c[0][0] * scale(0, 0), c[0][1] * scale(0, 1)],
-                [c[1][0] * scale(1, 0), c[1][1] * scale(1, 1)],
-            ];
-            let fr = format!(
-                "[structure]   # Rayleigh damping alpha = {alpha:.5} 1/s, beta = {beta:.6} s, convention damping = \"{}\"\ndamping = [[{:.5}, {:.5}], [{:.5}, {:.5}]]",
-                serde_json::to_value(model.case().conventions.damping).ok().and_then(|v| v.as_str().map(String::from)).unwrap_or_default(),
-                d[0][0], d[0][1], d[1][0], d[1][1]
-            );
-            out["rayleigh"] = json!({"alpha_per_s": alpha, "beta_s": beta, "damping_eq1_per_s": c, "damping_case_units": d});
-            out["case_fragment"] = json!(fr);
-            fragment = Some(fr);
-        }
-    }
+    let model = case_model(&a.case)?;
+    let record = DecayRecord::new(modes, model.as_ref().map(|m| (m.case(), m.section())));
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&out)?);
-        return Ok(());
+        return print_json(&record);
     }
     println!(
         "Free decay {} ({} samples at {:.1} Hz): identified modes (ERA)",
@@ -759,13 +687,13 @@ fn decay_cmd(a: DecayArgs) -> Result<()> {
         r.t.len(),
         fs
     );
-    for m in &modes {
+    for m in &record.modes {
         println!(
             "  {:8.4} Hz   zeta = {:.4}",
             m.frequency_hz, m.damping_ratio
         );
     }
-    if let Some(fr) = fragment {
+    if let Some(fr) = &record.case_fragment {
         println!("\n{fr}");
     }
     Ok(())

@@ -174,16 +174,7 @@ impl SectionCase {
                 2.0 * self.zeta_alpha * self.r_alpha.powi(2) * self.omega_alpha_rad_s,
             ],
         ];
-        let printed = match damping {
-            DampingScaling::AsPrinted => d,
-            DampingScaling::PerAirfoilMass | DampingScaling::PerTotalMass => {
-                d.map(|r| r.map(|v| v * m))
-            }
-            DampingScaling::DimensionalSi => [
-                [d[0][0] * m, d[0][1] * m * b],
-                [d[1][0] * m * b, d[1][1] * m * b * b],
-            ],
-        };
+        let printed = damping.printed_from_eq1(d, m, m, b);
         Ok(StructureCase {
             chord_m: self.chord_m,
             airfoil_mass_kg: m,
@@ -370,6 +361,38 @@ pub enum DampingScaling {
     /// Dimensional SI damping (N s/m, N s, N s, N m s) made nondimensional like Eq. 1:
     /// `d11/m_a`, `d12/(m_a b)`, `d21/(m_a b)`, `d22/(m_a b²)`.
     DimensionalSi,
+}
+
+impl DampingScaling {
+    /// The damping matrix of Eq. 1 (1/s) from the printed `d` (the case file's units), for
+    /// airfoil mass `m_a`, total mass `m_t` (kg) and semichord `b` (m).
+    pub fn eq1_from_printed(self, d: [[f64; 2]; 2], m_a: f64, m_t: f64, b: f64) -> [[f64; 2]; 2] {
+        let s = self.scale(m_a, m_t, b);
+        [
+            [d[0][0] / s[0][0], d[0][1] / s[0][1]],
+            [d[1][0] / s[1][0], d[1][1] / s[1][1]],
+        ]
+    }
+
+    /// The inverse of [`DampingScaling::eq1_from_printed`]: the case file's entries for a
+    /// damping matrix of Eq. 1 (1/s).
+    pub fn printed_from_eq1(self, c: [[f64; 2]; 2], m_a: f64, m_t: f64, b: f64) -> [[f64; 2]; 2] {
+        let s = self.scale(m_a, m_t, b);
+        [
+            [c[0][0] * s[0][0], c[0][1] * s[0][1]],
+            [c[1][0] * s[1][0], c[1][1] * s[1][1]],
+        ]
+    }
+
+    /// Printed entry over Eq. 1 entry: 1, `m_a`, `m_t`, or `m_a [[1, b], [b, b²]]` (SI).
+    fn scale(self, m_a: f64, m_t: f64, b: f64) -> [[f64; 2]; 2] {
+        match self {
+            DampingScaling::AsPrinted => [[1.0; 2]; 2],
+            DampingScaling::PerAirfoilMass => [[m_a; 2]; 2],
+            DampingScaling::PerTotalMass => [[m_t; 2]; 2],
+            DampingScaling::DimensionalSi => [[m_a, m_a * b], [m_a * b, m_a * b * b]],
+        }
+    }
 }
 
 /// A6: sign of the tangential force in `Cl` (Eq. 30).

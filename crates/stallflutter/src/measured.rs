@@ -761,3 +761,183 @@ pub fn butterworth2(x: &[f64], fs: f64, fc: f64) -> Vec<f64> {
         })
         .collect()
 }
+
+/// `stallflutter measured bifurcation --json`: the settled statistics of every record.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MeasuredBifurcationRecord {
+    /// One point per record, by airspeed.
+    pub points: Vec<MeasuredPoint>,
+}
+
+/// The Welch spectra of one record's settled part (see [`spectra`]).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RecordSpectrum {
+    /// Airspeed (m/s).
+    pub speed_m_s: f64,
+    /// Frequencies (Hz), up to the record's `fmax`.
+    pub frequency_hz: Vec<f64>,
+    /// Pitch PSD (deg²/Hz).
+    pub psd_pitch_deg2_per_hz: Vec<f64>,
+    /// Plunge PSD (mm²/Hz).
+    pub psd_plunge_mm2_per_hz: Vec<f64>,
+}
+
+/// `stallflutter measured spectra --json` (and `spectra.csv`): the spectra of every record.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SpectraRecord {
+    /// Welch segment length (s).
+    pub segment_s: f64,
+    /// One spectrum per record, by airspeed.
+    pub spectra: Vec<RecordSpectrum>,
+}
+
+/// The spectra of every record over its last `settle_fraction`, Welch segments of
+/// `segment_s`, up to `fmax_hz`.
+pub fn spectra_record(
+    records: &[Record],
+    settle_fraction: f64,
+    segment_s: f64,
+    fmax_hz: f64,
+) -> SpectraRecord {
+    let spectra = records
+        .iter()
+        .map(|r| {
+            let (f, pp, ph) = spectra(r, settle_fraction, segment_s);
+            let k = f.partition_point(|&x| x <= fmax_hz);
+            RecordSpectrum {
+                speed_m_s: r.speed_m_s,
+                frequency_hz: f[..k].to_vec(),
+                psd_pitch_deg2_per_hz: pp[..k].to_vec(),
+                psd_plunge_mm2_per_hz: ph[..k].to_vec(),
+            }
+        })
+        .collect();
+    SpectraRecord { segment_s, spectra }
+}
+
+impl SpringFit {
+    /// The fit as a normalised spring law for a case file, `F(x) = k1 [x + (c2/k1) x² + ...]`:
+    /// `(k1, law)` with `k1` the linear coefficient; `None` if power 1 was not fitted or its
+    /// coefficient is not positive.
+    pub fn normalised_law(&self) -> Option<(f64, crate::spring::SpringLaw)> {
+        let k1 = self
+            .powers
+            .iter()
+            .position(|&p| p == 1)
+            .map(|i| self.coefficients[i])
+            .filter(|k| *k > 0.0)?;
+        let maxp = *self.powers.iter().max().unwrap_or(&1) as usize;
+        let mut c = vec![0.0; maxp];
+        for (p, v) in self.powers.iter().zip(&self.coefficients) {
+            if *p >= 1 {
+                c[*p as usize - 1] = v / k1;
+            }
+        }
+        Some((k1, crate::spring::SpringLaw::Polynomial { coefficients: c }))
+    }
+
+    /// `F(x)` of the fit.
+    pub fn value(&self, x: f64) -> f64 {
+        self.powers
+            .iter()
+            .zip(&self.coefficients)
+            .map(|(p, c)| c * x.powi(*p as i32))
+            .sum()
+    }
+}
+
+/// `stallflutter identify spring --json`: the fit and the case-file fragment of its
+/// normalised law.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SpringFitRecord {
+    /// The least-squares fit.
+    pub fit: SpringFit,
+    /// The `[structure.pitch_spring]` TOML fragment of the normalised law, if power 1 was
+    /// fitted with a positive coefficient.
+    pub case_fragment: Option<String>,
+}
+
+impl SpringFitRecord {
+    /// The record of `fit`.
+    pub fn new(fit: SpringFit) -> Self {
+        let case_fragment = fit.normalised_law().and_then(|(k1, law)| match law {
+            crate::spring::SpringLaw::Polynomial { coefficients } => Some(format!(
+                "[structure.pitch_spring]   # or plunge_spring; linear stiffness {k1:.6} (unit of F per unit of x)\nlaw = \"polynomial\"\ncoefficients = [{}]",
+                coefficients
+                    .iter()
+                    .map(|v| format!("{v:.8}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )),
+            _ => None,
+        });
+        Self { fit, case_fragment }
+    }
+}
+
+/// Rayleigh damping of a section from two identified modes.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct RayleighRecord {
+    /// Mass-proportional coefficient `alpha` (1/s).
+    pub alpha_per_s: f64,
+    /// Stiffness-proportional coefficient `beta` (s).
+    pub beta_s: f64,
+    /// The damping matrix of Eq. 1 (1/s).
+    pub damping_eq1_per_s: [[f64; 2]; 2],
+    /// The same in the case file's units (convention A3 of the case).
+    pub damping_case_units: [[f64; 2]; 2],
+}
+
+/// `stallflutter identify decay --json`: the identified modes and, with a case, the Rayleigh
+/// damping matrix for its `[structure] damping`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DecayRecord {
+    /// The modes, by frequency.
+    pub modes: Vec<IdentifiedMode>,
+    /// Rayleigh damping from the two lowest modes (with a case and at least two modes).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rayleigh: Option<RayleighRecord>,
+    /// The `[structure] damping` TOML fragment in the case's units.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub case_fragment: Option<String>,
+}
+
+impl DecayRecord {
+    /// The record of `modes`; with a case (and its Eq. 1 section at zero preset), the
+    /// Rayleigh damping of the two lowest modes with the section's mass and linear stiffness,
+    /// converted back to the case's damping convention (A3).
+    pub fn new(
+        modes: Vec<IdentifiedMode>,
+        case: Option<(&crate::Case, &crate::structure::Section)>,
+    ) -> Self {
+        let mut out = Self {
+            modes,
+            rayleigh: None,
+            case_fragment: None,
+        };
+        let Some((case, s)) = case else { return out };
+        if out.modes.len() < 2 {
+            return out;
+        }
+        let k = [[s.k_plunge, 0.0], [0.0, s.k_pitch]];
+        let (alpha, beta, c) = rayleigh_damping(s.mass, k, &[out.modes[0], out.modes[1]]);
+        let st = &case.structure;
+        let conv = case.conventions.damping;
+        let d = conv.printed_from_eq1(c, st.airfoil_mass_kg, st.total_mass_kg, 0.5 * st.chord_m);
+        let name = serde_json::to_value(conv)
+            .ok()
+            .and_then(|v| v.as_str().map(String::from))
+            .unwrap_or_default();
+        out.case_fragment = Some(format!(
+            "[structure]   # Rayleigh damping alpha = {alpha:.5} 1/s, beta = {beta:.6} s, convention damping = \"{name}\"\ndamping = [[{:.5}, {:.5}], [{:.5}, {:.5}]]",
+            d[0][0], d[0][1], d[1][0], d[1][1]
+        ));
+        out.rayleigh = Some(RayleighRecord {
+            alpha_per_s: alpha,
+            beta_s: beta,
+            damping_eq1_per_s: c,
+            damping_case_units: d,
+        });
+        out
+    }
+}

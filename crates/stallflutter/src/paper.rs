@@ -28,8 +28,10 @@ use crate::case::{AeroKind, Case, PlungeStiffness};
 use crate::case::{Conventions, DampingScaling, PitchSpringReference, PlungeLength};
 use crate::integrate::{SimOptions, Simulation};
 use crate::response::welch;
+use crate::stability::Flutter;
 use crate::sweep::{
-    classify_onset, onset_vs_preset, speed_range, BranchKind, OnsetType, SweepOptions, SweepPoint,
+    classify_onset, onset_by_simulation, speed_range, BranchKind, OnsetType, SweepOptions,
+    SweepPoint,
 };
 use crate::{budget, Error, Model, Result};
 use rayon::prelude::*;
@@ -51,9 +53,9 @@ pub const MEASURED_LCO_FREQUENCY_HZ: f64 = 3.38;
 pub const SPECTRA_SPEEDS_M_S: [f64; 3] = [12.0, 20.0, 0.5];
 
 /// Settings of a reproduction. The time step and the initial disturbance are the case's
-/// (`[simulation]`).
+/// (`[simulation]`). Every field is optional when deserialized (the default fills it in).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(default, deny_unknown_fields)]
 pub struct Settings {
     /// Lowest airspeed of the bifurcation diagrams (m/s).
     pub speed_min_m_s: f64,
@@ -217,6 +219,10 @@ pub struct Fig16Row {
     pub eigen_speed_m_s: Option<f64>,
     /// Whether the eigenvalue result is at a non-smooth point.
     pub eigen_nonsmooth: bool,
+    /// Why there is no eigenvalue result, if the search failed numerically (e.g. no static
+    /// equilibrium found at some airspeed); absent otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub eigen_failure: Option<String>,
     /// Onset by time simulation (m/s), bisection to [`Settings::onset_resolution_m_s`].
     pub simulation_speed_m_s: Option<f64>,
     /// `eigen_speed_m_s` over the zero-preset linear flutter speed.
@@ -464,9 +470,11 @@ pub fn reproduce(
     }
 
     // 1. Linear flutter speed at zero preset.
-    let flutter = model_bl.flutter(0.0)?;
-    let uc0 = flutter.speed_m_s();
-    let fc0 = flutter.frequency_hz();
+    let (uc0, fc0, flutter_note) = match model_bl.flutter(0.0) {
+        Ok(f) => (f.speed_m_s(), f.frequency_hz(), f.record().note),
+        Err(e) if !e.is_user_error() => (None, None, e.to_string()),
+        Err(e) => return Err(e),
+    };
 
     // 2. Bifurcation diagrams.
     let speeds = settings.speeds();
@@ -519,31 +527,7 @@ pub fn reproduce(
     // 3. Fig. 16: onset vs preset, eigenvalues and simulation.
     let presets16 = settings.fig16_presets();
     progress.stage("flutter onset vs preset", presets16.len() as u64);
-    let [lo, hi] = settings.onset_bracket_m_s;
-    let f16 = onset_vs_preset(
-        &model_bl,
-        &presets16,
-        lo,
-        hi,
-        settings.onset_resolution_m_s,
-        &sim,
-        &|| progress.tick(),
-    )?;
-    let uc0_sim = f16
-        .first()
-        .filter(|r| r.preset_deg == 0.0)
-        .and_then(|r| r.simulation_speed_m_s);
-    let fig16: Vec<Fig16Row> = f16
-        .iter()
-        .map(|r| Fig16Row {
-            preset_deg: r.preset_deg,
-            eigen_speed_m_s: r.eigen_speed_m_s,
-            eigen_nonsmooth: r.eigen_nonsmooth,
-            simulation_speed_m_s: r.simulation_speed_m_s,
-            ratio_eigen: r.eigen_speed_m_s.zip(uc0).map(|(u, u0)| u / u0),
-            ratio_simulation: r.simulation_speed_m_s.zip(uc0_sim).map(|(u, u0)| u / u0),
-        })
-        .collect();
+    let fig16 = fig16_rows(&model_bl, settings, &presets16, uc0, &sim, progress)?;
 
     // Fig. 15: stall events of the fresh branch.
     let stall_events: Vec<StallEventRow> = PAPER_PRESETS
@@ -567,7 +551,7 @@ pub fn reproduce(
     let paper_checks = checks(&Measured {
         uc0,
         fc0,
-        flutter_note: flutter.record().note,
+        flutter_note,
         speeds: &speeds,
         rows: &rows,
         rows_att: &rows_att,
@@ -594,6 +578,56 @@ pub fn reproduce(
         stall_events,
         figures,
     })
+}
+
+/// Fig. 16: the eigenvalue flutter speed (a numerical failure of the search is reported in the
+/// row, not as an error) and the simulated onset of every preset, in parallel; ratios to the
+/// zero-preset values.
+fn fig16_rows(
+    model: &Model,
+    settings: &Settings,
+    presets: &[f64],
+    uc0: Option<f64>,
+    sim: &SimOptions,
+    progress: &dyn Progress,
+) -> Result<Vec<Fig16Row>> {
+    let [lo, hi] = settings.onset_bracket_m_s;
+    let mut rows = presets
+        .par_iter()
+        .map(|&p| {
+            let (eigen, nonsmooth, failure) = match model.flutter(p) {
+                Ok(rep) => match rep.outcome {
+                    Flutter::Flutter { speed_m_s, .. } => (Some(speed_m_s), false, None),
+                    Flutter::NonSmooth {
+                        branch_speeds_m_s, ..
+                    } => (branch_speeds_m_s.first().copied(), true, None),
+                    Flutter::None { .. } => (None, false, None),
+                },
+                Err(e) if !e.is_user_error() => (None, false, Some(e.to_string())),
+                Err(e) => return Err(e),
+            };
+            let s = onset_by_simulation(model, p, lo, hi, settings.onset_resolution_m_s, sim)?;
+            progress.tick();
+            Ok(Fig16Row {
+                preset_deg: p,
+                eigen_speed_m_s: eigen,
+                eigen_nonsmooth: nonsmooth,
+                eigen_failure: failure,
+                simulation_speed_m_s: s,
+                ratio_eigen: None,
+                ratio_simulation: None,
+            })
+        })
+        .collect::<Result<Vec<Fig16Row>>>()?;
+    let uc0_sim = rows
+        .first()
+        .filter(|r| r.preset_deg == 0.0)
+        .and_then(|r| r.simulation_speed_m_s);
+    for r in &mut rows {
+        r.ratio_eigen = r.eigen_speed_m_s.zip(uc0).map(|(u, u0)| u / u0);
+        r.ratio_simulation = r.simulation_speed_m_s.zip(uc0_sim).map(|(u, u0)| u / u0);
+    }
+    Ok(rows)
 }
 
 /// Start time of the last `cycles` cycles of a run (s).

@@ -20,7 +20,7 @@
 //! spring acts on: `F(tb)`, or `F(tb + theta_p) − F(theta_p)` for a spring neutral at zero
 //! incidence and pre-loaded to hold the preset; [`Section::at_preset`]).
 
-use crate::case::{Case, DampingScaling, PitchSpringReference, PlungeStiffness};
+use crate::case::{Case, PitchSpringReference, PlungeStiffness};
 use crate::spring::integrate_law;
 pub use crate::spring::SpringLaw;
 
@@ -80,19 +80,9 @@ impl Section {
             [mass[1][1] / det, -mass[0][1] / det],
             [-mass[1][0] / det, mass[0][0] / det],
         ];
-        let d = s.damping;
-        let damping = match conv.damping {
-            DampingScaling::AsPrinted => d,
-            DampingScaling::PerAirfoilMass => d.map(|r| r.map(|v| v / s.airfoil_mass_kg)),
-            DampingScaling::PerTotalMass => d.map(|r| r.map(|v| v / s.total_mass_kg)),
-            DampingScaling::DimensionalSi => {
-                let ma = s.airfoil_mass_kg;
-                [
-                    [d[0][0] / ma, d[0][1] / (ma * b)],
-                    [d[1][0] / (ma * b), d[1][1] / (ma * b * b)],
-                ]
-            }
-        };
+        let damping =
+            conv.damping
+                .eq1_from_printed(s.damping, s.airfoil_mass_kg, s.total_mass_kg, b);
         let wh2 = s.plunge_frequency_rad_s.powi(2);
         let k_plunge = match conv.plunge_stiffness {
             PlungeStiffness::AsPrinted => wh2,
