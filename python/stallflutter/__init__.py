@@ -3,10 +3,11 @@
 A 2-DOF pitch-plunge typical section with nonlinear springs and a preset incidence, coupled to
 the 12-state Beddoes-Leishman dynamic-stall model (dos Santos, Pereira & Marques 2017,
 J. Fluids Struct. 74, 19-34): time simulation, static equilibrium, eigenvalue stability,
-flutter speed and bifurcation sweeps over airspeed; and the aerodynamic models alone under a
-prescribed pitching motion, compared with measured loops (NASA TM-84245). The engine is the Rust library
-`stallflutter`; this package is a thin binding over it, and its results are identical to the
-command-line tool's `--json` output.
+flutter speed and bifurcation sweeps over airspeed; the aerodynamic models alone under a
+prescribed pitching motion, compared with measured loops (NASA TM-84245); and the paper's
+reproduction with its checks (`reproduce`) and the study of its readings (`readings`). The
+engine is the Rust library `stallflutter`; this package is a thin binding over it, and its
+results are identical to the command-line tool's `--json` output.
 
 Example:
 
@@ -39,6 +40,7 @@ every analysis) and "theodorsen" (frequency domain: `Case.flutter` only).
 from ._native import (
     DOS_SANTOS_2017_TOML,
     NACA0012_M03_TOML,
+    PAPER_CHECK_IDS,
     PITCHING_FIELDS,
     SERIES_FIELDS,
     SWEEP_FIELDS,
@@ -47,17 +49,23 @@ from ._native import (
     CaseError,
     NumericalError,
     Pitching,
+    Reproduction,
     Simulation,
     StallflutterError,
     __version__,
     pitching,
+    readings,
+    reproduce,
 )
 
 __all__ = [
     "Case",
     "Simulation",
     "Pitching",
+    "Reproduction",
     "pitching",
+    "reproduce",
+    "readings",
     "StallflutterError",
     "CaseError",
     "ArgumentError",
@@ -67,5 +75,6 @@ __all__ = [
     "SERIES_FIELDS",
     "SWEEP_FIELDS",
     "PITCHING_FIELDS",
+    "PAPER_CHECK_IDS",
     "__version__",
 ]

@@ -21,8 +21,11 @@ PITCHING_FIELDS: Final[list[str]]
 
 SWEEP_FIELDS: Final[list[str]]
 """Keys of the `Case.sweep_arrays` columns, in order: the columns of the CLI's
-`bifurcation.csv` (the first nine are a `sweep` point's keys), then `pitch_pp_deg` and
-`plunge_pp_mm`."""
+`bifurcation.csv` (the keys of a `sweep` point), then `pitch_pp_deg` and `plunge_pp_mm`."""
+
+PAPER_CHECK_IDS: Final[list[str]]
+"""Identifiers of the paper checks of `reproduce`, in order (the `id` of each
+`summary["paper_checks"]` entry; the check columns of the CLI's `readings.csv`)."""
 
 _AeroModel = Literal["bl", "bl-attached", "wagner", "quasi-steady", "theodorsen"]
 """Every aerodynamic model: `Case.flutter` accepts all of them."""
@@ -33,7 +36,8 @@ _Branch = Literal["up", "down", "fresh"]
 _Response = Literal["decaying", "lco", "growing", "diverging", "irregular"]
 
 class _SweepPoint(TypedDict):
-    """One point of `Case.sweep(...)["points"]` (as in `stallflutter sweep --json`)."""
+    """One point of `Case.sweep(...)["points"]` (as in `stallflutter sweep --json`; the
+    columns of the CLI's `bifurcation.csv`)."""
 
     preset_deg: float
     speed_m_s: float
@@ -42,8 +46,13 @@ class _SweepPoint(TypedDict):
     pitch_min_deg: float
     plunge_max_mm: float
     plunge_min_mm: float
+    pitch_mean_deg: float
+    plunge_mean_mm: float
     frequency_hz: float | None
     response: _Response
+    incidence_max_deg: float
+    vortex_incidence_deg: float | None
+    reattachment_incidence_deg: float | None
 
 class _SweepResult(TypedDict):
     """Result of `Case.sweep`: the object printed by `stallflutter sweep --json`."""
@@ -214,6 +223,10 @@ class Case:
         max_cycles: int = 60,
     ) -> Pitching:
         """Prescribed pitching motion on this case: `stallflutter.pitching(..., case=self)`."""
+    def reproduce(self, **settings: Any) -> Reproduction:
+        """Every analysis of the paper on this case: `stallflutter.reproduce(self, **settings)`."""
+    def readings(self, **settings: Any) -> dict[str, Any]:
+        """The readings study on this case: `stallflutter.readings(self, **settings)`."""
     def __eq__(self, other: object) -> bool: ...
     def __reduce__(self) -> tuple[Any, tuple[dict[str, Any]]]: ...
     def __copy__(self) -> Case: ...
@@ -415,3 +428,75 @@ def pitching(
     a `compare` file that is not a measured frame; `FileNotFoundError` for a missing
     `compare` file.
     """
+
+class _PaperCheck(TypedDict):
+    """One entry of `Reproduction.summary["paper_checks"]`."""
+
+    id: str
+    statement: str
+    expected: str
+    measured: str
+    agrees: bool
+    note: str
+
+class _ReproductionSummary(TypedDict):
+    """`Reproduction.summary`: the CLI's `summary.json`."""
+
+    case: dict[str, Any]
+    settings: dict[str, Any]
+    dt_s: float
+    linear_flutter_speed_m_s: float | None
+    linear_flutter_frequency_hz: float | None
+    presets: list[dict[str, Any]]
+    fig16: list[dict[str, Any]]
+    paper_checks: list[_PaperCheck]
+    agreeing: int
+    total: int
+
+@final
+class Reproduction:
+    """Result of `reproduce`: `summary` (equal to the CLI's `summary.json`) and the data of
+    the figures as numpy arrays."""
+
+    @property
+    def summary(self) -> _ReproductionSummary:
+        """The CLI's `summary.json`: case, settings, flutter speed, onsets, Fig. 16, checks."""
+    @property
+    def bifurcation(self) -> dict[str, npt.NDArray[Any]]:
+        """Bifurcation diagrams (`bl`, the paper's presets, all branches) as columns, keys
+        `SWEEP_FIELDS` (the CLI's `bifurcation.csv`)."""
+    @property
+    def bifurcation_bl_attached(self) -> dict[str, npt.NDArray[Any]]:
+        """The same for `bl-attached` (0 and 11.5 deg, `up` and `fresh`)."""
+    @property
+    def stall_events(self) -> dict[str, npt.NDArray[np.float64]]:
+        """Stall events of the `fresh` branch (Fig. 15) as columns (`NaN` = no event)."""
+    @property
+    def spectra(self) -> list[dict[str, Any]] | None:
+        """Spectra at zero preset (Fig. 6), one dict per airspeed with numpy arrays
+        `frequency_hz`, `psd_pitch_deg2_per_hz`, `psd_plunge_mm2_per_hz`; `None` with
+        `figure_data=False`."""
+    @property
+    def spectrum_onset(self) -> dict[str, Any] | None:
+        """The spectrum at 14.2 m/s (Fig. 7), as an entry of `spectra`."""
+    @property
+    def loops(self) -> list[dict[str, Any]] | None:
+        """The last two cycles of the runs of Figs. 13-14, numpy arrays per quantity."""
+    @property
+    def histories(self) -> list[dict[str, Any]] | None:
+        """The time histories of Fig. 5 (wind-off, 14.2 m/s)."""
+
+def reproduce(case: Case | None = None, **settings: Any) -> Reproduction:
+    """Every analysis of dos Santos et al. (2017) on a case, as `stallflutter reproduce [CASE]`.
+
+    `case=None` is the embedded case. Settings (all optional): `speed_min_m_s` (8.0),
+    `speed_max_m_s` (20.0), `speed_step_m_s` (0.25), `duration_s` (20.0),
+    `onset_resolution_m_s` (0.1), `onset_bracket_m_s` ([5.0, 25.0]),
+    `fig16_preset_step_deg` (0.5), `fig16_preset_max_deg` (20.0), `figure_data` (True).
+    Raises `ArgumentError` for an unknown setting or a value out of range.
+    """
+
+def readings(case: Case | None = None, **settings: Any) -> dict[str, Any]:
+    """The readings study (32 readings A1 x A2 x A3 x A8), as the CLI's `readings.json`:
+    `case_name`, `settings`, `check_ids`, `rows` and `best`."""
+

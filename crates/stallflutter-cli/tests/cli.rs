@@ -140,7 +140,17 @@ fn bad_input_exits_2_with_a_message_naming_the_field() {
     assert_user_error(&["simulate", "--speed", "0"], "--speed must be > 0");
     assert_user_error(&["simulate", "--speed", "-3"], "--speed must be > 0");
     assert_user_error(&["simulate", "--speed", "NaN"], "--speed must be > 0");
-    assert_user_error(&["simulate", "--speed", "15", "--dt", "0"], "--dt");
+    assert_user_error(&["simulate", "--speed", "15", "--dt", "0"], "`dt`");
+    assert_user_error(
+        &["simulate", "--speed", "15", "--duration", "1e9"],
+        "`duration`",
+    );
+    assert_user_error(
+        &["sweep", "--speeds", "10:12:1", "--duration", "0.0001"],
+        "`dt`",
+    );
+    assert_user_error(&["reproduce", "--speed-step", "0"], "settings.speed_step_m_s");
+    assert_user_error(&["reproduce", "--duration", "1"], "settings.duration_s");
     assert_user_error(&["simulate"], "required");
     assert_user_error(&["flutter", "--aero", "xfoil"], "unknown model");
     assert_user_error(
@@ -329,6 +339,111 @@ fn reproduce_writes_figures_data_summary_and_report() {
         }
     }
     assert!(dir.join("bifurcation.csv").exists());
+    // The report says which case and readings produced it, and lists what disagrees.
+    assert!(report.contains("the embedded case") && report.contains("dos-santos-2017"));
+    assert!(report.contains("A8 pitch_spring_reference"));
+    let agreeing = s["agreeing"].as_u64().unwrap() as usize;
+    let checks = s["paper_checks"].as_array().unwrap();
+    assert_eq!(s["total"].as_u64(), Some(14));
+    assert_eq!(
+        agreeing,
+        checks.iter().filter(|c| c["agrees"] == true).count()
+    );
+    if agreeing < 14 {
+        assert!(report.contains(&format!("Where we disagree ({} of 14)", 14 - agreeing)));
+    }
+    for c in checks.iter().filter(|c| c["agrees"] == false) {
+        let st = c["statement"].as_str().unwrap().replace('&', "&amp;");
+        assert!(report.matches(&st).count() >= 2, "{st}");
+    }
+}
+
+#[test]
+fn reproduce_takes_a_case_file_and_reports_its_readings() {
+    let p = write_case(
+        "repro-case",
+        "pitch_spring_reference = \"structural\"",
+        "pitch_spring_reference = \"preset-loaded\"",
+    );
+    let dir = tmpdir("repro-case-out");
+    let out = run(&[
+        "reproduce",
+        p.to_str().unwrap(),
+        "--out",
+        dir.to_str().unwrap(),
+        "--speed-step",
+        "2",
+        "--duration",
+        "4",
+        "--json",
+    ]);
+    let v = json(&out);
+    assert_eq!(
+        v["case"]["conventions"]["pitch_spring_reference"],
+        "preset-loaded"
+    );
+    let file: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(v, file, "--json prints summary.json");
+    let report = std::fs::read_to_string(dir.join("report.html")).unwrap();
+    assert!(report.contains(p.to_str().unwrap()) && report.contains("preset-loaded"));
+}
+
+#[test]
+fn readings_study_writes_32_rows_with_the_documented_columns() {
+    let dir = tmpdir("readings");
+    let out = run(&[
+        "reproduce",
+        "--readings",
+        "--out",
+        dir.to_str().unwrap(),
+        "--speed-step",
+        "4",
+        "--duration",
+        "2",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let csv = std::fs::read_to_string(dir.join("readings.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(
+        header[..10],
+        [
+            "plunge_length",
+            "plunge_stiffness",
+            "damping",
+            "pitch_spring_reference",
+            "linear_flutter_speed_m_s",
+            "linear_flutter_frequency_hz",
+            "fig16_max_ratio",
+            "largest_pitch_pp_preset_deg",
+            "agreeing",
+            "total",
+        ]
+    );
+    assert_eq!(header.len(), 10 + 14);
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 32);
+    for r in &rows {
+        assert_eq!(r.len(), header.len());
+        let yes = r[10..].iter().filter(|v| **v == "yes").count();
+        assert!(r[10..].iter().all(|v| *v == "yes" || *v == "no"));
+        assert_eq!(r[8].parse::<usize>().unwrap(), yes);
+        assert_eq!(r[9], "14");
+    }
+    // Every reading once.
+    let mut keys: Vec<String> = rows.iter().map(|r| r[..4].join("/")).collect();
+    keys.sort();
+    keys.dedup();
+    assert_eq!(keys.len(), 32);
+    let study: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("readings.json")).unwrap()).unwrap();
+    assert_eq!(study["rows"].as_array().unwrap().len(), 32);
+    assert!(String::from_utf8_lossy(&out.stdout).contains("<- best"));
 }
 
 #[test]

@@ -133,7 +133,7 @@ fn small_amplitude_attached_loop_follows_the_linear_frequency_response() {
 
 #[test]
 fn a_cycle_compared_with_its_own_digitized_loop_has_small_errors() {
-    use stallflutter::driver::{compare, FrameConditions, MeasuredFrame};
+    use stallflutter::measured::{compare, FrameConditions, MeasuredFrame};
     // Deep-stall cycle "digitized" like the NASA frames: every 80th sample, in loop order,
     // starting mid-downstroke, as (alpha, C) points and as (phase, C) points.
     let c = run(AeroKind::Bl, 0.301, 0.098, 12.0, 9.9, 0.25);

@@ -1209,3 +1209,70 @@ fn vortex_counter_advances_at_two_u_over_c_in_a_simulation() {
     }
     assert!(n > 10, "only {n} vortex-phase steps seen");
 }
+
+#[test]
+fn a8_preset_loaded_spring_has_tangent_f_prime_of_the_preset_and_equals_structural_at_zero() {
+    use stallflutter::case::PitchSpringReference;
+    use stallflutter::stability::{equilibrium, jacobian};
+    let mut c = Case::dos_santos_2017();
+    c.conventions.pitch_spring_reference = PitchSpringReference::Structural;
+    let structural = Model::new(&c).unwrap();
+    c.conventions.pitch_spring_reference = PitchSpringReference::PresetLoaded;
+    let loaded = Model::new(&c).unwrap();
+
+    // Zero preset: the two readings are the same equations, so every result is identical.
+    assert_eq!(
+        structural.flutter(0.0).unwrap(),
+        loaded.flutter(0.0).unwrap()
+    );
+    let mut opt = structural.sim_options();
+    opt.duration = 5.0;
+    let a = structural.simulate(15.5, 0.0, &opt).unwrap();
+    let b = loaded.simulate(15.5, 0.0, &opt).unwrap();
+    assert_eq!(a.series.pitch_deg, b.series.pitch_deg);
+    assert_eq!(a.series.plunge_mm, b.series.plunge_mm);
+    assert_eq!(a.summary, b.summary);
+
+    // 10 deg preset at 0.1 m/s: the wind-off equilibrium is still tb = 0 (the spring exerts
+    // no moment there in either reading), and the tangent stiffness there is F'(theta_p)
+    // = 1 + 3 (30.7/6.96) theta_p^2 = 1.403 for preset-loaded, 1 for structural. Checked on
+    // the finite-difference Jacobians of the whole system at the equilibrium: the aerodynamic
+    // parts (the non-circulatory terms are not negligible even at 0.1 m/s) are the same in
+    // both readings up to the tiny difference of the two equilibria, so d(hb'', tb'')/d(tb)
+    // differ by -(M^-1)_{i2} r_t^2 w_t^2 (F' - 1), to 1e-5 relative (measured: 3e-6).
+    let theta_p = 10f64.to_radians();
+    let f_prime = 1.0 + 3.0 * (30.7 / 6.96) * theta_p * theta_p;
+    assert!((f_prime - 1.403).abs() < 1e-3);
+    let jac = |model: &Model| {
+        let sys = model.system(0.1, 10.0).unwrap();
+        let eq = equilibrium(&sys, None).unwrap();
+        assert!(eq.state[1].abs() < 1e-6, "tb = {}", eq.state[1]);
+        (jacobian(&sys, &eq.state, &eq.mode, Branch::First), sys.section)
+    };
+    let (js, s) = jac(&structural);
+    let (jl, _) = jac(&loaded);
+    for (row, mi) in [(2, s.mass_inv[0][1]), (3, s.mass_inv[1][1])] {
+        let expect = -mi * s.k_pitch * (f_prime - 1.0);
+        let got = jl[(row, 1)] - js[(row, 1)];
+        assert!(
+            (got - expect).abs() < 1e-5 * (mi * s.k_pitch).abs(),
+            "row {row}: {got} vs {expect}"
+        );
+    }
+    // The structural rows of every other column agree to the same accuracy (the readings
+    // differ only in the pitch spring).
+    for r in 2..4 {
+        for c in (0..js.ncols()).filter(|c| *c != 1) {
+            let d = (jl[(r, c)] - js[(r, c)]).abs();
+            assert!(d <= 1e-5 * js[(r, c)].abs().max(1.0), "({r}, {c}): {d}");
+        }
+    }
+    // The spring is preloaded, not shifted: at tb = 0 it exerts no moment in either reading,
+    // and the wind-off modes of preset-loaded at 10 deg are those of a stiffer pitch spring.
+    let (m_s, _) = wind_off_modes(&structural.section().at_preset(theta_p));
+    let (m_l, _) = wind_off_modes(&loaded.section().at_preset(theta_p));
+    let top = |m: &[stallflutter::stability::Mode]| {
+        m.iter().map(|x| x.natural_frequency_hz).fold(0.0, f64::max)
+    };
+    assert!(top(&m_l) > top(&m_s) * 1.05, "{m_l:?} vs {m_s:?}");
+}
