@@ -535,7 +535,105 @@ pub fn write_reproduction(out: &Path, rep: &Reproduction, source: &str) -> Resul
         figs.insert(k, ("fig13_loops_15p5ms", "Fig. 13 — 15.5 m/s, presets 0 and 11.5 deg: lift and moment loops, phase portraits. The paper: 0 deg looks linear; 11.5 deg shows hysteretic lift and a distinct pitch-down moment."));
     }
     write_json(&out.join("summary.json"), s)?;
+    write_text(&out.join("checks.md"), &checks_markdown(s))?;
     write_report(out, s, source, &figs)
+}
+
+fn md(s: &str) -> String {
+    s.replace('|', "\\|")
+}
+
+/// The paper checks as a Markdown table (`checks.md`, spliced into `docs/validation.md` by
+/// `scripts/regenerate-docs.sh`).
+pub fn checks_markdown(s: &ReproductionSummary) -> String {
+    let mut t =
+        String::from("| the paper says | expected | we measure | agrees? |\n|---|---|---|---|\n");
+    for c in &s.paper_checks {
+        let _ = writeln!(
+            t,
+            "| {} | {} | {} | {} |",
+            md(&c.statement),
+            md(&c.expected),
+            md(&c.measured),
+            if c.agrees { "yes" } else { "**no**" }
+        );
+    }
+    let _ = writeln!(
+        t,
+        "\n{} of {} statements agree (case `{}`; airspeeds {}–{} m/s in {} m/s steps, {} s per run, dt = {} s).",
+        s.agreeing,
+        s.total,
+        s.case.name,
+        s.settings.speed_min_m_s,
+        s.settings.speed_max_m_s,
+        s.settings.speed_step_m_s,
+        s.settings.duration_s,
+        s.dt_s
+    );
+    t
+}
+
+/// The readings study as a Markdown table (`readings.md`): one row per reading, the best in
+/// bold, one column per check (`y` = agrees) with a legend.
+pub fn readings_markdown(study: &ReadingsStudy) -> String {
+    let mut t = String::from(
+        "| # | A1 plunge length | A2 plunge stiffness | A3 damping | A8 pitch spring | dt (ms) | U_F (m/s) | f_F (Hz) | max Uc/Uc0, 0–10° | largest pitch pp at (deg) | agree |",
+    );
+    for i in 1..=study.check_ids.len() {
+        let _ = write!(t, " {i} |");
+    }
+    t.push_str("\n|---|---|---|---|---|---|---|---|---|---|---|");
+    for _ in &study.check_ids {
+        t.push_str("---|");
+    }
+    t.push('\n');
+    for (i, r) in study.rows.iter().enumerate() {
+        let b = |x: String| {
+            if i == study.best {
+                format!("**{x}**")
+            } else {
+                x
+            }
+        };
+        let _ = write!(
+            t,
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            i + 1,
+            b(serde_name(&r.plunge_length)),
+            b(serde_name(&r.plunge_stiffness)),
+            b(serde_name(&r.damping)),
+            b(r.pitch_spring_reference.as_str().to_string()),
+            b(format!("{}", r.dt_s * 1e3)),
+            b(fmt_opt(r.linear_flutter_speed_m_s, 2)),
+            b(fmt_opt(r.linear_flutter_frequency_hz, 2)),
+            b(fmt_opt(r.fig16_max_ratio, 3)),
+            b(r.largest_pitch_pp_preset_deg
+                .map(|p| p.to_string())
+                .unwrap_or("-".into())),
+            b(format!("{}/{}", r.agreeing, r.total)),
+        );
+        for c in &r.checks {
+            t.push_str(if c.agrees { " y |" } else { " · |" });
+        }
+        t.push('\n');
+    }
+    t.push_str("\nChecks: ");
+    t.push_str(
+        &study
+            .check_ids
+            .iter()
+            .enumerate()
+            .map(|(i, id)| format!("{} `{id}`", i + 1))
+            .collect::<Vec<_>>()
+            .join(", "),
+    );
+    let st = &study.settings;
+    let _ = writeln!(
+        t,
+        ". Bold: the best reading (most agreeing statements, then the linear flutter speed nearest 13.71 m/s). Settings: airspeeds {}–{} m/s in {} m/s steps, {} s per run.",
+        st.speed_min_m_s, st.speed_max_m_s, st.speed_step_m_s, st.duration_s
+    );
+    t
 }
 
 /// log10 of a PSD for the map, floored at 1e-12.
@@ -883,5 +981,6 @@ pub fn write_readings(out: &Path, study: &ReadingsStudy) -> Result<()> {
         })
         .collect();
     write_csv(&out.join("readings.csv"), &header, &rows)?;
+    write_text(&out.join("readings.md"), &readings_markdown(study))?;
     write_json(&out.join("readings.json"), study)
 }

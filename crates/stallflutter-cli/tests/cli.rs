@@ -149,7 +149,10 @@ fn bad_input_exits_2_with_a_message_naming_the_field() {
         &["sweep", "--speeds", "10:12:1", "--duration", "0.0001"],
         "`dt`",
     );
-    assert_user_error(&["reproduce", "--speed-step", "0"], "settings.speed_step_m_s");
+    assert_user_error(
+        &["reproduce", "--speed-step", "0"],
+        "settings.speed_step_m_s",
+    );
     assert_user_error(&["reproduce", "--duration", "1"], "settings.duration_s");
     assert_user_error(&["simulate"], "required");
     assert_user_error(&["flutter", "--aero", "xfoil"], "unknown model");

@@ -22,7 +22,7 @@ fn main() -> Result<(), stallflutter::Error> {
                 case.conventions.plunge_stiffness = a2;
                 case.conventions.damping = a3;
                 let model = Model::new(&case)?;
-                let (modes, reals) = wind_off_modes(model.section());
+                let (modes, reals) = wind_off_modes(model.section()).unwrap();
                 let mut wo: Vec<String> = modes
                     .iter()
                     .map(|m| format!("{:.2} Hz, {:.3}", m.frequency_hz, m.damping_ratio))

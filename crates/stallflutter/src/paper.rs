@@ -395,7 +395,8 @@ pub struct ReproductionSummary {
     pub case: Case,
     /// The settings.
     pub settings: Settings,
-    /// Time step of every run (s), the case's `simulation.dt_s`.
+    /// Time step of every run (s): the case's `simulation.dt_s`, or a fraction of it if the
+    /// structure needs it ([`stable_dt`]).
     pub dt_s: f64,
     /// Linear flutter speed at zero preset, `bl` eigenvalues (m/s).
     pub linear_flutter_speed_m_s: Option<f64>,
@@ -462,6 +463,7 @@ pub fn reproduce(
     settings.validate()?;
     let mut sim = model.sim_options();
     sim.duration = settings.duration_s;
+    sim.dt = stable_dt(model, sim.dt)?;
     budget::check_command("reproduce", settings.runs(), &sim)?;
     let model_bl = model.clone().with_aero(AeroKind::Bl);
     let model_att = model.clone().with_aero(AeroKind::BlAttached);
@@ -629,6 +631,36 @@ fn fig16_rows(
     }
     Ok(rows)
 }
+
+/// The time step of a reproduction: the case's `dt`, halved until `dt |lambda|` <=
+/// [`MAX_DT_TIMES_EIGENVALUE`] for the fastest wind-off eigenvalue `lambda` of the structure.
+///
+/// The exponential integrator treats the aerodynamic lags exactly but the structure
+/// explicitly (RK4 stages, stable for `dt |lambda|` below about 2.8); with the damping reading
+/// A3 `dimensional-si` the section has a mode at about −3800 1/s (−4800 1/s with the air), so
+/// the 1 ms step of the paper's case would make every simulation diverge numerically. The
+/// other readings of the paper's case keep the case's step (their fastest wind-off mode is
+/// below 70 1/s).
+pub fn stable_dt(model: &Model, dt: f64) -> Result<f64> {
+    let (modes, reals) = crate::stability::wind_off_modes(model.section())?;
+    let fastest = modes
+        .iter()
+        .map(|m| 2.0 * std::f64::consts::PI * m.natural_frequency_hz)
+        .chain(reals.iter().map(|r| r.abs()))
+        .fold(0.0, f64::max);
+    let mut dt = dt;
+    for _ in 0..20 {
+        if dt * fastest <= MAX_DT_TIMES_EIGENVALUE {
+            break;
+        }
+        dt *= 0.5;
+    }
+    Ok(dt)
+}
+
+/// Largest `dt |lambda|` of [`stable_dt`] for the fastest wind-off eigenvalue (a margin of
+/// 2.8 over the air's added damping and the RK4 stability limit).
+pub const MAX_DT_TIMES_EIGENVALUE: f64 = 1.0;
 
 /// Start time of the last `cycles` cycles of a run (s).
 fn last_cycles_from(sim: &Simulation, cycles: f64) -> f64 {
@@ -1076,6 +1108,8 @@ pub struct ReadingRow {
     pub total: usize,
     /// Each check, in the order of [`CHECK_IDS`].
     pub checks: Vec<CheckOutcome>,
+    /// Time step of the reading's simulations (s; [`stable_dt`]).
+    pub dt_s: f64,
 }
 
 impl ReadingRow {
@@ -1168,6 +1202,7 @@ pub fn reading_row(summary: &ReproductionSummary) -> ReadingRow {
                 agrees: c.agrees,
             })
             .collect(),
+        dt_s: summary.dt_s,
     }
 }
 
@@ -1312,6 +1347,7 @@ mod tests {
             agreeing,
             total: 14,
             checks: vec![],
+            dt_s: 1e-3,
         };
         let rows = [
             row(8, Some(13.0)),

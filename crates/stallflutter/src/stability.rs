@@ -216,11 +216,35 @@ pub fn balance(a: &mut DMatrix<f64>) {
     }
 }
 
-/// Eigenvalues (1/s) of a real matrix after balancing.
-pub fn eigenvalues(j: &DMatrix<f64>) -> Vec<Complex<f64>> {
+/// Largest number of QR iterations of the Schur decomposition, per row of the matrix.
+pub const SCHUR_ITERATIONS_PER_ROW: usize = 100;
+
+/// Eigenvalues (1/s) of a real matrix after balancing (real Schur form, nalgebra, at most
+/// [`SCHUR_ITERATIONS_PER_ROW`] × n QR iterations). A matrix with a non-finite entry, or a
+/// Schur iteration that does not converge, is an [`Error::Numerical`].
+pub fn eigenvalues(j: &DMatrix<f64>) -> Result<Vec<Complex<f64>>> {
+    if let Some(((r, c), v)) = j
+        .iter()
+        .enumerate()
+        .map(|(k, v)| ((k % j.nrows(), k / j.nrows()), v))
+        .find(|(_, v)| !v.is_finite())
+    {
+        return Err(Error::Numerical(format!(
+            "non-finite Jacobian entry ({r}, {c}) = {v}: no eigenvalues"
+        )));
+    }
     let mut a = j.clone();
     balance(&mut a);
-    a.complex_eigenvalues().iter().copied().collect()
+    let n = a.nrows();
+    let schur =
+        nalgebra::linalg::Schur::try_new(a, f64::EPSILON, SCHUR_ITERATIONS_PER_ROW * n.max(1))
+            .ok_or_else(|| {
+                Error::Numerical(format!(
+                    "the Schur iteration of a {n}x{n} Jacobian did not converge in {} iterations",
+                    SCHUR_ITERATIONS_PER_ROW * n.max(1)
+                ))
+            })?;
+    Ok(schur.complex_eigenvalues().iter().copied().collect())
 }
 
 /// One oscillatory mode of the linearised system.
@@ -296,7 +320,7 @@ pub fn modes_of(ev: &[Complex<f64>]) -> (Vec<Mode>, Vec<f64>) {
 pub fn stability<A: AeroModel>(sys: &System<A>) -> Result<Stability> {
     let eq = equilibrium(sys, None)?;
     let j = jacobian(sys, &eq.state, &eq.mode, Branch::First);
-    let mut ev = eigenvalues(&j);
+    let mut ev = eigenvalues(&j)?;
     ev.sort_by(|a, b| b.re.total_cmp(&a.re));
     let (modes, reals) = modes_of(&ev);
     Ok(Stability {
@@ -381,7 +405,7 @@ fn growth<A: AeroModel>(
 ) -> Result<(f64, f64, Equilibrium<A>)> {
     let eq = equilibrium(sys, guess)?;
     let j = jacobian(sys, &eq.state, &eq.mode, branch);
-    let ev = eigenvalues(&j);
+    let ev = eigenvalues(&j)?;
     let (modes, _) = modes_of(&ev);
     let best = modes
         .iter()
@@ -515,7 +539,7 @@ pub fn flutter_speed<A: AeroModel>(
 /// Wind-off modes of the structure alone, linearised at the wind-off equilibrium
 /// (`hb = tb = 0`): eigenvalues of `[[0, I], [-M^-1 K, -M^-1 D]]` (with the pitch spring's
 /// tangent at the section's preset for A8 `preset-loaded`, [`crate::structure::Section::at_preset`]).
-pub fn wind_off_modes(section: &crate::structure::Section) -> (Vec<Mode>, Vec<f64>) {
+pub fn wind_off_modes(section: &crate::structure::Section) -> Result<(Vec<Mode>, Vec<f64>)> {
     let mi = section.mass_inv;
     let d = section.damping;
     let k = [
@@ -531,5 +555,5 @@ pub fn wind_off_modes(section: &crate::structure::Section) -> (Vec<Mode>, Vec<f6
             a[(2 + r, 2 + c)] = -(mi[r][0] * d[0][c] + mi[r][1] * d[1][c]);
         }
     }
-    modes_of(&eigenvalues(&a))
+    Ok(modes_of(&eigenvalues(&a)?))
 }

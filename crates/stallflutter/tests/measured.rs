@@ -177,7 +177,7 @@ fn free_decay_identification_recovers_the_wind_off_modes_and_rayleigh_damping() 
     ];
     case.structure.damping = [[c[0][0] * ma, c[0][1] * ma], [c[1][0] * ma, c[1][1] * ma]];
     let model = Model::new(&case).unwrap();
-    let (truth, _) = wind_off_modes(model.section());
+    let (truth, _) = wind_off_modes(model.section()).unwrap();
     // Wind-off free decay (0.1 m/s: aerodynamic stiffness ~1e-5 of the structure's) from a
     // plunge and pitch disturbance, through the rig.
     let mut opt = model.sim_options();

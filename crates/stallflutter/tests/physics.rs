@@ -601,7 +601,7 @@ fn structure_alone_conserves_energy_and_free_decay_matches_exact_modal_solution(
 
     // Modal solution from the library's wind-off eigenvalues: y(t) = sum_k c_k e^{l_k t} v_k,
     // with v_k = [phi, l phi] and phi the null vector of Z(l) = l^2 M + l D + K.
-    let (modes, reals) = wind_off_modes(&s);
+    let (modes, reals) = wind_off_modes(&s).unwrap();
     let mut lams: Vec<Complex<f64>> = Vec::new();
     for md in &modes {
         lams.push(Complex::new(md.real, md.imag));
@@ -862,7 +862,7 @@ fn independent_flutter(case: &Case) -> (f64, f64) {
 
 #[test]
 fn a1_plunge_length_changes_flutter_speed_but_not_wind_off_modes() {
-    let mut results = Vec::new();
+    let mut results = Vec::new().unwrap();
     let mut wind_off = Vec::new();
     for pl in [PlungeLength::Semichord, PlungeLength::Chord] {
         let mut case = Case::dos_santos_2017();
@@ -880,7 +880,7 @@ fn a1_plunge_length_changes_flutter_speed_but_not_wind_off_modes() {
         assert!((u_lib - u_ind).abs() < 1e-3, "{pl:?}: {u_lib} vs {u_ind}");
         assert!((f_lib - f_ind).abs() < 1e-3, "{pl:?}: {f_lib} vs {f_ind}");
         results.push(u_lib);
-        wind_off.push(wind_off_modes(model.section()));
+        wind_off.push(wind_off_modes(model.section()).unwrap());
     }
     // Spec section 6 (independent prototype, 2 decimals): mu_e w_h^2, b, d/m_a -> 13.36 m/s,
     // 3.55 Hz; tolerance 0.01 (rounding plus prototype differences).
@@ -903,7 +903,7 @@ fn a2_plunge_stiffness_changes_wind_off_frequencies_as_the_2x2_eigenproblem_says
         case.conventions.plunge_stiffness = ps;
         case.structure.damping = [[0.0, 0.0], [0.0, 0.0]]; // undamped natural frequencies
         let model = Model::new(&case).unwrap();
-        let (modes, reals) = wind_off_modes(model.section());
+        let (modes, reals) = wind_off_modes(model.section()).unwrap();
         assert!(reals.is_empty());
         assert_eq!(modes.len(), 2);
         // Independent: det(K - w^2 M) = 0 -> (m11 m22 - m12^2) w^4 - (k1 m22 + k2 m11) w^2 +
@@ -977,7 +977,7 @@ fn a3_damping_as_printed_overdamps_the_upper_mode_per_airfoil_mass_does_not() {
         let mut case = Case::dos_santos_2017();
         case.conventions.damping = ds;
         let model = Model::new(&case).unwrap();
-        let (modes, reals) = wind_off_modes(model.section());
+        let (modes, reals) = wind_off_modes(model.section()).unwrap();
         // Independent count of real roots of the quartic on the negative axis (all roots of a
         // passive system have Re < 0; |roots| < 1e4 here): sign changes on a fine log grid.
         let mut grid: Vec<f64> = (0..=40000)
@@ -1247,7 +1247,10 @@ fn a8_preset_loaded_spring_has_tangent_f_prime_of_the_preset_and_equals_structur
         let sys = model.system(0.1, 10.0).unwrap();
         let eq = equilibrium(&sys, None).unwrap();
         assert!(eq.state[1].abs() < 1e-6, "tb = {}", eq.state[1]);
-        (jacobian(&sys, &eq.state, &eq.mode, Branch::First), sys.section)
+        (
+            jacobian(&sys, &eq.state, &eq.mode, Branch::First),
+            sys.section,
+        )
     };
     let (js, s) = jac(&structural);
     let (jl, _) = jac(&loaded);
@@ -1269,8 +1272,8 @@ fn a8_preset_loaded_spring_has_tangent_f_prime_of_the_preset_and_equals_structur
     }
     // The spring is preloaded, not shifted: at tb = 0 it exerts no moment in either reading,
     // and the wind-off modes of preset-loaded at 10 deg are those of a stiffer pitch spring.
-    let (m_s, _) = wind_off_modes(&structural.section().at_preset(theta_p));
-    let (m_l, _) = wind_off_modes(&loaded.section().at_preset(theta_p));
+    let (m_s, _) = wind_off_modes(&structural.section().at_preset(theta_p)).unwrap();
+    let (m_l, _) = wind_off_modes(&loaded.section().at_preset(theta_p)).unwrap();
     let top = |m: &[stallflutter::stability::Mode]| {
         m.iter().map(|x| x.natural_frequency_hz).fold(0.0, f64::max)
     };
