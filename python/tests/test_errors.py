@@ -72,20 +72,23 @@ def test_unknown_aero(case):
 
 
 @pytest.mark.parametrize(
-    "kwargs",
+    ("kwargs", "field"),
     [
-        {"dt_s": 0.0},
-        {"dt_s": -1e-3},
-        {"dt_s": math.nan},
-        {"duration_s": -1.0},
-        {"duration_s": math.nan},
-        {"duration_s": 0.001, "dt_s": 0.01},
+        ({"dt_s": 0.0}, "dt"),
+        ({"dt_s": -1e-3}, "dt"),
+        ({"dt_s": math.nan}, "dt"),
+        ({"duration_s": -1.0}, "duration"),
+        ({"duration_s": math.nan}, "duration"),
+        ({"duration_s": 0.0001}, "duration"),
+        ({"duration_s": 1e6}, "duration"),
+        ({"duration_s": 0.001, "dt_s": 0.01}, "dt"),
     ],
 )
-def test_bad_time_step_or_duration(case, kwargs):
-    with pytest.raises(sf.ArgumentError, match="dt") as e:
+def test_bad_time_step_or_duration(case, kwargs, field):
+    # The library's one check of a run's duration and step (also the CLI's).
+    with pytest.raises(sf.ArgumentError, match=f"`{field}`") as e:
         case.simulate(15.0, **kwargs)
-    assert e.value.field == "dt"
+    assert e.value.field == field
 
 
 @pytest.mark.parametrize("preset", [95.0, -90.0, math.nan])
@@ -279,11 +282,17 @@ def test_sweep_needs_presets(case):
     assert e.value.field == "presets"
 
 
-@pytest.mark.parametrize("duration", [0.0, -1.0, math.nan, math.inf, 0.001, 0.0005])
+@pytest.mark.parametrize("duration", [0.0, -1.0, math.nan, math.inf, 0.0005, 1e6])
 def test_sweep_bad_duration(case, duration):
-    # The case's dt_s is 1 ms; a point must span more than one step.
-    with pytest.raises(sf.ArgumentError, match=r"duration_s must be > dt \(0.001 s\)") as e:
+    # The case's dt_s is 1 ms: a point spans at least one step and at most 1e8.
+    with pytest.raises(sf.ArgumentError, match="`duration`") as e:
         case.sweep([14.0], duration_s=duration)
+    assert e.value.field == "duration"
+
+
+def test_sweep_work_budget(case):
+    with pytest.raises(sf.ArgumentError, match="budget") as e:
+        case.sweep(list(range(1, 200)), presets=list(range(60)), duration_s=10000.0)
     assert e.value.field == "duration"
 
 

@@ -147,7 +147,7 @@ fn bad_input_exits_2_with_a_message_naming_the_field() {
     );
     assert_user_error(
         &["sweep", "--speeds", "10:12:1", "--duration", "0.0001"],
-        "`dt`",
+        "`duration`",
     );
     assert_user_error(
         &["reproduce", "--speed-step", "0"],

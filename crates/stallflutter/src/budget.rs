@@ -18,7 +18,8 @@ pub const MAX_STEPS_PER_COMMAND: f64 = 2e10;
 
 /// `base` with the duration and time step replaced where given, validated: both finite and
 /// `> 0`, `dt <= duration`, at most [`MAX_STEPS_PER_RUN`] steps. Errors name `duration` or
-/// `dt` (exit code 2 in the CLI, `ArgumentError` in Python).
+/// `dt` (exit code 2 in the CLI, `ArgumentError` in Python); a duration shorter than the step
+/// names the value that was given (`duration` if only it was).
 pub fn run_options(base: SimOptions, duration: Option<f64>, dt: Option<f64>) -> Result<SimOptions> {
     let mut opt = base;
     if let Some(d) = duration {
@@ -27,8 +28,15 @@ pub fn run_options(base: SimOptions, duration: Option<f64>, dt: Option<f64>) -> 
     if let Some(h) = dt {
         opt.dt = h;
     }
-    check_run(&opt)?;
-    Ok(opt)
+    match check_run(&opt) {
+        Err(Error::Invalid { field, reason }) if field == "dt" && dt.is_none() => {
+            Err(Error::Invalid {
+                field: "duration".into(),
+                reason,
+            })
+        }
+        r => r.map(|_| opt),
+    }
 }
 
 /// Check the duration and time step of one run (see [`run_options`]).
@@ -97,6 +105,7 @@ mod tests {
             (Some(f64::NAN), None, "duration"),
             (None, Some(-1e-3), "dt"),
             (Some(1.0), Some(2.0), "dt"),
+            (Some(1e-4), None, "duration"),
             (Some(1e6), Some(1e-3), "duration"),
         ] {
             let e = run_options(base, d, h).unwrap_err().to_string();

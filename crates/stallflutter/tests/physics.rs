@@ -862,7 +862,7 @@ fn independent_flutter(case: &Case) -> (f64, f64) {
 
 #[test]
 fn a1_plunge_length_changes_flutter_speed_but_not_wind_off_modes() {
-    let mut results = Vec::new().unwrap();
+    let mut results = Vec::new();
     let mut wind_off = Vec::new();
     for pl in [PlungeLength::Semichord, PlungeLength::Chord] {
         let mut case = Case::dos_santos_2017();

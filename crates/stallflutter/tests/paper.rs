@@ -1,0 +1,116 @@
+//! The reproduction of dos Santos et al. (2017) (`stallflutter::paper`): regression of every
+//! paper check on the paper's case, the reading of the readings study that shows Fig. 16's
+//! rise, and determinism.
+//!
+//! The regression test runs the full reproduction at the default settings (0.25 m/s airspeed
+//! steps, 20 s runs, Fig. 16 to 0.1 m/s), without the figure data that no check uses: the
+//! checks depend on the resolution (the growth-pattern check needs 14.5, 16 and 19.5 m/s on
+//! the grid; the onset types need the fine steps), so a reduced run would not test the same
+//! statements. It takes about 13 s of CPU.
+
+use stallflutter::case::{DampingScaling, PitchSpringReference, PlungeLength, PlungeStiffness};
+use stallflutter::paper::{reading_row, NoProgress, Settings, CHECK_IDS};
+use stallflutter::{Case, Model};
+
+fn no_figures() -> Settings {
+    Settings {
+        figure_data: false,
+        ..Settings::default()
+    }
+}
+
+/// Whether each check agrees for the paper's case (`cases/dos-santos-2017.toml`), in the
+/// order of `CHECK_IDS`, as measured when its readings were chosen (docs/validation.md). A
+/// change of the physics or the numerics that flips one of these must be looked at, and the
+/// documents updated (`scripts/regenerate-docs.sh`).
+const EXPECTED: [(&str, bool); 14] = [
+    ("linear_flutter_speed", true),
+    ("lco_frequency_below_measured", false),
+    ("smooth_onset_0deg", true),
+    ("growth_pattern_change_16ms", false),
+    ("linear_aero_same_amplitudes", false),
+    ("onset_type_11p5deg", true),
+    ("onset_type_12p5deg", true),
+    ("onset_type_17p5deg", true),
+    ("onset_type_19p5deg", true),
+    ("largest_pitch_lco_12p5deg", false),
+    ("small_oscillations_low_speed", true),
+    ("preset_reduces_plunge", true),
+    ("fig16_onset_rises", false),
+    ("vortex_onset_at_max_incidence", false),
+];
+
+#[test]
+fn every_paper_check_of_the_paper_case_agrees_as_when_its_readings_were_chosen() {
+    let model = Model::new(&Case::dos_santos_2017()).unwrap();
+    let rep = model.reproduce(&no_figures(), &NoProgress).unwrap();
+    let s = &rep.summary;
+    assert_eq!(s.paper_checks.len(), CHECK_IDS.len());
+    let mut flipped = Vec::new();
+    for (c, (id, agrees)) in s.paper_checks.iter().zip(EXPECTED) {
+        assert_eq!(c.id, id);
+        if c.agrees != agrees {
+            flipped.push(format!(
+                "{id}: expected agrees = {agrees}, got {} ({}; measured: {})",
+                c.agrees, c.statement, c.measured
+            ));
+        }
+    }
+    assert!(
+        flipped.is_empty(),
+        "checks flipped:\n{}",
+        flipped.join("\n")
+    );
+    let want = EXPECTED.iter().filter(|e| e.1).count();
+    assert_eq!(s.agreeing, want);
+    assert!(
+        s.agreeing >= 8,
+        "fewer agreeing statements than before the study"
+    );
+    // The summary says which case and readings produced it.
+    assert_eq!(s.case, Case::dos_santos_2017());
+    assert_eq!(s.total, 14);
+}
+
+#[test]
+fn the_preset_loaded_chord_reading_flutters_near_the_paper_and_shows_the_fig16_rise() {
+    // The reading of issue 10: A1 chord, A2 as-printed, A3 per-airfoil-mass, A8 preset-loaded.
+    let mut case = Case::dos_santos_2017();
+    let c = &mut case.conventions;
+    c.plunge_length = PlungeLength::Chord;
+    c.plunge_stiffness = PlungeStiffness::AsPrinted;
+    c.damping = DampingScaling::PerAirfoilMass;
+    c.pitch_spring_reference = PitchSpringReference::PresetLoaded;
+    let rep = Model::new(&case)
+        .unwrap()
+        .reproduce(&no_figures(), &NoProgress)
+        .unwrap();
+    let row = reading_row(&rep.summary);
+    let u = row.linear_flutter_speed_m_s.unwrap();
+    assert!((u - 13.6).abs() <= 0.1, "linear flutter speed {u} m/s");
+    let r = row.fig16_max_ratio.unwrap();
+    assert!(r >= 1.05, "max Uc/Uc0 over 0-10 deg {r}");
+}
+
+#[test]
+fn reproduction_is_identical_for_one_and_two_threads() {
+    let model = Model::new(&Case::dos_santos_2017()).unwrap();
+    let coarse = Settings {
+        speed_step_m_s: 2.0,
+        duration_s: 4.0,
+        fig16_preset_step_deg: 5.0,
+        onset_resolution_m_s: 0.5,
+        ..Settings::default()
+    };
+    let run = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| model.reproduce(&coarse, &NoProgress).unwrap())
+    };
+    let (a, b) = (run(1), run(2));
+    assert_eq!(a, b);
+    assert!(a.figures.is_some());
+    assert_eq!(a.summary.fig16.len(), 5);
+}
