@@ -50,17 +50,17 @@ def test_reproduce_equals_summary_json(default_run, cli_bin, tmp_path):
 
 def test_case_reproduce_with_another_reading_equals_the_cli_on_its_file(cli_bin, tmp_path):
     d = sf.Case.default().to_dict()
-    d["conventions"]["pitch_spring_reference"] = "preset-loaded"
-    d["name"] = "preset-loaded"
+    d["conventions"]["pitch_spring_reference"] = "structural"
+    d["name"] = "structural-spring"
     case = sf.Case.from_dict(d)
     path = tmp_path / "case.toml"
     path.write_text(case.to_toml())
     cli = cli_reproduce(cli_bin, tmp_path / "out", str(path))
     py = case.reproduce(**FAST)
     assert_identical(py.summary, cli)
-    assert py.summary["case"]["conventions"]["pitch_spring_reference"] == "preset-loaded"
+    assert py.summary["case"]["conventions"]["pitch_spring_reference"] == "structural"
     report = (tmp_path / "out" / "report.html").read_text()
-    assert str(path) in report and "preset-loaded" in report
+    assert str(path) in report and "structural-spring" in report
 
 
 def test_reproduction_arrays_equal_the_cli_csv_files(default_run, cli_bin, tmp_path):

@@ -365,8 +365,8 @@ fn reproduce_writes_figures_data_summary_and_report() {
 fn reproduce_takes_a_case_file_and_reports_its_readings() {
     let p = write_case(
         "repro-case",
-        "pitch_spring_reference = \"structural\"",
         "pitch_spring_reference = \"preset-loaded\"",
+        "pitch_spring_reference = \"structural\"",
     );
     let dir = tmpdir("repro-case-out");
     let out = run(&[
@@ -383,13 +383,13 @@ fn reproduce_takes_a_case_file_and_reports_its_readings() {
     let v = json(&out);
     assert_eq!(
         v["case"]["conventions"]["pitch_spring_reference"],
-        "preset-loaded"
+        "structural"
     );
     let file: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
     assert_eq!(v, file, "--json prints summary.json");
     let report = std::fs::read_to_string(dir.join("report.html")).unwrap();
-    assert!(report.contains(p.to_str().unwrap()) && report.contains("preset-loaded"));
+    assert!(report.contains(p.to_str().unwrap()) && report.contains("structural"));
 }
 
 #[test]
