@@ -176,6 +176,7 @@ mod tests {
     fn beddoes_leishman_takes_its_angle_of_attack_at_the_quarter_chord() {
         let mut case = Case::dos_santos_2017();
         case.structure.elastic_axis = 0.4;
+        case.conventions.plunge_length = crate::case::PlungeLength::Semichord;
         let model = Model::new(&case).unwrap();
         let sys = model.system(15.0, 0.0).unwrap();
         let (hbd, tbd) = (0.3, 2.0);

@@ -163,6 +163,11 @@ fn free_decay_identification_recovers_the_wind_off_modes_and_rayleigh_damping() 
     // printed-damping convention divides by m_a, so the case holds m_a C.
     let mut case = Case::dos_santos_2017();
     case.structure.pitch_spring = stallflutter::structure::SpringLaw::Linear;
+    // The identification does not depend on the paper's readings; these keep the rig's
+    // 5 mm plunge disturbance at hb = 5e-3 / b and the air's added mass at ~1 % (A1 chord
+    // doubles the plunge kinematics).
+    case.conventions.plunge_length = stallflutter::case::PlungeLength::Semichord;
+    case.conventions.plunge_stiffness = stallflutter::case::PlungeStiffness::TotalMass;
     let m0 = Model::new(&case).unwrap();
     let (ma, mm, kh, kt) = (
         case.structure.airfoil_mass_kg,

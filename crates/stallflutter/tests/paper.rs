@@ -1,6 +1,5 @@
 //! The reproduction of dos Santos et al. (2017) (`stallflutter::paper`): regression of every
-//! paper check on the paper's case, the reading of the readings study that shows Fig. 16's
-//! rise, and determinism.
+//! paper check on the paper's case (whose readings the readings study chose), and determinism.
 //!
 //! The regression test runs the full reproduction at the default settings (0.25 m/s airspeed
 //! steps, 20 s runs, Fig. 16 to 0.1 m/s), without the figure data that no check uses: the
@@ -25,10 +24,10 @@ fn no_figures() -> Settings {
 /// documents updated (`scripts/regenerate-docs.sh`).
 const EXPECTED: [(&str, bool); 14] = [
     ("linear_flutter_speed", true),
-    ("lco_frequency_below_measured", false),
+    ("lco_frequency_below_measured", true),
     ("smooth_onset_0deg", true),
     ("growth_pattern_change_16ms", false),
-    ("linear_aero_same_amplitudes", false),
+    ("linear_aero_same_amplitudes", true),
     ("onset_type_11p5deg", true),
     ("onset_type_12p5deg", true),
     ("onset_type_17p5deg", true),
@@ -36,7 +35,7 @@ const EXPECTED: [(&str, bool); 14] = [
     ("largest_pitch_lco_12p5deg", false),
     ("small_oscillations_low_speed", true),
     ("preset_reduces_plunge", true),
-    ("fig16_onset_rises", false),
+    ("fig16_onset_rises", true),
     ("vortex_onset_at_max_incidence", false),
 ];
 
@@ -67,29 +66,17 @@ fn every_paper_check_of_the_paper_case_agrees_as_when_its_readings_were_chosen()
         s.agreeing >= 8,
         "fewer agreeing statements than before the study"
     );
-    // The summary says which case and readings produced it.
-    assert_eq!(s.case, Case::dos_santos_2017());
-    assert_eq!(s.total, 14);
-}
-
-#[test]
-fn the_preset_loaded_chord_reading_flutters_near_the_paper_and_shows_the_fig16_rise() {
-    // The reading of issue 10: A1 chord, A2 as-printed, A3 per-airfoil-mass, A8 preset-loaded.
-    let mut case = Case::dos_santos_2017();
-    let c = &mut case.conventions;
-    c.plunge_length = PlungeLength::Chord;
-    c.plunge_stiffness = PlungeStiffness::AsPrinted;
-    c.damping = DampingScaling::PerAirfoilMass;
-    c.pitch_spring_reference = PitchSpringReference::PresetLoaded;
-    let rep = Model::new(&case)
-        .unwrap()
-        .reproduce(&no_figures(), &NoProgress)
-        .unwrap();
-    let row = reading_row(&rep.summary);
+    // The row of the readings study of this reading (issue 10): the linear flutter speed
+    // within 0.1 m/s of 13.6 m/s (the paper: 13.71) and the simulated onset rising by more
+    // than 5 % with preset (Fig. 16).
+    let row = reading_row(s);
     let u = row.linear_flutter_speed_m_s.unwrap();
     assert!((u - 13.6).abs() <= 0.1, "linear flutter speed {u} m/s");
     let r = row.fig16_max_ratio.unwrap();
     assert!(r >= 1.05, "max Uc/Uc0 over 0-10 deg {r}");
+    // The summary says which case and readings produced it.
+    assert_eq!(s.case, Case::dos_santos_2017());
+    assert_eq!(s.total, 14);
 }
 
 #[test]

@@ -953,7 +953,10 @@ fn char_poly(case: &Case, lam: f64) -> f64 {
     let mu_e = s.total_mass_kg / s.airfoil_mass_kg;
     let rt2 = s.radius_of_gyration.powi(2);
     let xt = s.cg_offset;
-    let k1 = mu_e * s.plunge_frequency_rad_s.powi(2); // default A2
+    let k1 = match case.conventions.plunge_stiffness {
+        PlungeStiffness::TotalMass => mu_e * s.plunge_frequency_rad_s.powi(2),
+        PlungeStiffness::AsPrinted => s.plunge_frequency_rad_s.powi(2),
+    };
     let k2 = rt2 * s.pitch_frequency_rad_s.powi(2);
     let sc = match case.conventions.damping {
         DampingScaling::AsPrinted => 1.0,
@@ -976,6 +979,8 @@ fn a3_damping_as_printed_overdamps_the_upper_mode_per_airfoil_mass_does_not() {
     ] {
         let mut case = Case::dos_santos_2017();
         case.conventions.damping = ds;
+        // The reading of spec section 6's wind-off frequencies quoted below (2.93 / 5.74 Hz).
+        case.conventions.plunge_stiffness = PlungeStiffness::TotalMass;
         let model = Model::new(&case).unwrap();
         let (modes, reals) = wind_off_modes(model.section()).unwrap();
         // Independent count of real roots of the quartic on the negative axis (all roots of a

@@ -45,7 +45,8 @@ fn branches_agree_below_onset_and_well_above_it() {
 #[test]
 fn simulation_onset_agrees_with_eigenvalues_where_the_onset_is_smooth() {
     let m = model();
-    for preset in [0.0, 3.0, 6.0] {
+    // Presets where the eigenvalue crossing is smooth (non-smooth from 6 deg on).
+    for preset in [0.0, 2.5, 5.0] {
         let eig = m.flutter(preset).unwrap().speed_m_s().unwrap();
         let sim = onset_by_simulation(&m, preset, 10.0, 16.0, 0.1, &m.sim_options())
             .unwrap()
