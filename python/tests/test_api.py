@@ -30,7 +30,7 @@ def test_public_names():
 
 
 def test_array_dtypes_and_shapes():
-    sim = sf.Case.default().simulate(15.5, duration_s=4)
+    sim = sf.Case.default().simulate(20.0, duration_s=4)
     n = round(4 / 1e-3) + 1
     assert len(sim) == n
     for name in FLOAT_SERIES:
@@ -41,7 +41,7 @@ def test_array_dtypes_and_shapes():
         assert np.all(np.isfinite(a)), name
     assert sim.phase.dtype == np.uint8 and sim.phase.shape == (n,)
     assert set(np.unique(sim.phase)) <= {0, 1, 2}
-    assert 1 in sim.phase, "an LCO at 15.5 m/s sheds vortices"
+    assert 1 in sim.phase, "the LCO at 20 m/s sheds vortices"
     assert sim.t[0] == 0.0 and sim.t[-1] == pytest.approx(4.0, abs=1e-12)
     assert np.all(np.diff(sim.t) > 0)
 
@@ -188,6 +188,7 @@ def test_sweep_result_layout_and_order():
     case = sf.Case.default()
     d = case.sweep([15, 12, 13.5, 12], [11.5, 0], duration_s=4)
     assert set(d) == {"aero", "points"} and d["aero"] == "bl"
+    # The keys of a point are the columns of the CLI's bifurcation.csv.
     keys = [
         "preset_deg",
         "speed_m_s",
@@ -198,7 +199,13 @@ def test_sweep_result_layout_and_order():
         "plunge_min_mm",
         "frequency_hz",
         "response",
+        "pitch_mean_deg",
+        "plunge_mean_mm",
+        "incidence_max_deg",
+        "vortex_incidence_deg",
+        "reattachment_incidence_deg",
     ]
+    assert keys == sf.SWEEP_FIELDS[:14]
     assert all(sorted(p) == sorted(keys) for p in d["points"])
     # Preset as given, then branch (up, down, fresh), then airspeed ascending, de-duplicated.
     order = [(p["preset_deg"], p["branch"], p["speed_m_s"]) for p in d["points"]]

@@ -207,8 +207,8 @@ def test_sweep_arrays_hold_the_cli_points(cli_json):
     a = sf.Case.default().sweep_arrays([12, 13, 14, 15], 0, duration_s=6)
     points = cli["points"]
     assert list(a) == list(sf.SWEEP_FIELDS)
-    assert sorted(sf.SWEEP_FIELDS[:9]) == sorted(points[0])
-    for key in sf.SWEEP_FIELDS[:9]:
+    assert sorted(sf.SWEEP_FIELDS[:14]) == sorted(points[0])
+    for key in sf.SWEEP_FIELDS[:14]:
         expected = [p[key] for p in points]
         if key in ("branch", "response"):
             assert a[key].tolist() == expected, key

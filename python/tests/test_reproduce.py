@@ -100,7 +100,7 @@ def test_figure_data_can_be_left_out():
 @pytest.mark.parametrize(
     ("settings", "field"),
     [
-        ({"speed_step": 1.0}, "settings"),
+        ({"speed_step": 1.0}, "settings.speed_step"),
         ({"speed_step_m_s": 0.0}, "settings.speed_step_m_s"),
         ({"duration_s": 1.0}, "settings.duration_s"),
         ({"duration_s": "long"}, "settings.duration_s"),

@@ -359,7 +359,13 @@ impl Model {
                 "give at least one branch (up, down or fresh)",
             ));
         }
-        for &u in &opt.speeds {
+        for (i, &u) in opt.speeds.iter().enumerate() {
+            if !(u.is_finite() && u > 0.0) {
+                return Err(Error::invalid(
+                    "speeds",
+                    format!("airspeeds must be finite and > 0 m/s, got speeds[{i}] = {u}"),
+                ));
+            }
             self.check_speed(u)?;
         }
         for &p in &opt.presets {

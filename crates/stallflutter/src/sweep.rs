@@ -61,7 +61,8 @@ pub const BIFURCATION_COLUMNS: [&str; 14] = [
     "reattachment_incidence_deg",
 ];
 
-/// One point of a bifurcation diagram (settled-window statistics).
+/// One point of a bifurcation diagram (settled-window statistics); the fields in the order of
+/// [`BIFURCATION_COLUMNS`] (the record of `sweep --json`, [`crate::records::SweepRecord`]).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SweepPoint {
     /// Preset (deg).
@@ -78,14 +79,14 @@ pub struct SweepPoint {
     pub plunge_max_mm: f64,
     /// Minimum plunge (mm).
     pub plunge_min_mm: f64,
-    /// Mean structural pitch (deg).
-    pub pitch_mean_deg: f64,
-    /// Mean plunge (mm).
-    pub plunge_mean_mm: f64,
     /// Dominant frequency (Hz).
     pub frequency_hz: Option<f64>,
     /// Response class.
     pub response: ResponseClass,
+    /// Mean structural pitch (deg).
+    pub pitch_mean_deg: f64,
+    /// Mean plunge (mm).
+    pub plunge_mean_mm: f64,
     /// Largest `|incidence|` in the settled window (deg).
     pub incidence_max_deg: f64,
     /// Mean `|incidence|` at the vortex-shedding onsets in the settled window (deg), if any
