@@ -1,7 +1,9 @@
 //! Writes the synthetic wind-tunnel data set of `docs/experiments.md` into
 //! `examples/synthetic-tunnel/`: the model's response at several airspeeds (zero preset) seen
 //! through a rig (encoder quantisation, noise, 50 Hz low-pass, drifting offsets), sampled at
-//! 200 Hz, one CSV per airspeed; a static moment-angle test; a wind-off free decay.
+//! 200 Hz, one CSV per airspeed; a static moment-angle test; a wind-off free decay. The section
+//! is `examples/synthetic-tunnel/case.toml` (the paper's section with the readings A1
+//! semichord, A2 total-mass, A3 per-airfoil-mass, A8 structural).
 //!
 //! `cargo run --release -p stallflutter --example synthetic_tunnel`
 use stallflutter::measured::Rig;
@@ -12,7 +14,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let dir =
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/synthetic-tunnel");
     std::fs::create_dir_all(&dir)?;
-    let model = Model::new(&Case::dos_santos_2017())?;
+    let model = Model::new(&Case::from_toml_str(&std::fs::read_to_string(
+        dir.join("case.toml"),
+    )?)?)?;
     let mut opt = model.sim_options();
     opt.duration = 40.0;
     opt.initial.tb = 2f64.to_radians();
