@@ -403,7 +403,13 @@ fn growth<A: AeroModel>(
     guess: Option<&StateVec>,
     branch: Branch,
 ) -> Result<(f64, f64, Equilibrium<A>)> {
-    let eq = equilibrium(sys, guess)?;
+    // From the previous airspeed's equilibrium; if Newton fails from there (near a switch of
+    // the flow phase), from rest at the preset.
+    let eq = match equilibrium(sys, guess) {
+        Ok(eq) => eq,
+        Err(_) if guess.is_some() => equilibrium(sys, None)?,
+        Err(e) => return Err(e),
+    };
     let j = jacobian(sys, &eq.state, &eq.mode, branch);
     let ev = eigenvalues(&j)?;
     let (modes, _) = modes_of(&ev);
@@ -439,6 +445,11 @@ fn search<A: AeroModel>(
             let mut last_guess = guess;
             let mut err: Option<Error> = None;
             let f = |u: f64| -> f64 {
+                if !(u.is_finite() && u >= u0 && u <= u1) {
+                    // Brent extrapolated outside the bracket (g is not continuous where the
+                    // equilibrium changes flow phase): report NaN, bisect below.
+                    return f64::NAN;
+                }
                 match growth(&make(u), Some(&last_guess), branch) {
                     Ok((g, _, eq)) => {
                         last_guess = eq.state;
@@ -462,7 +473,11 @@ fn search<A: AeroModel>(
             if let Some(e) = err {
                 return Err(e);
             }
-            let u = root.map_err(|e| Error::Numerical(format!("Brent flutter search: {e:?}")))?;
+            let u = match root {
+                Ok(u) if u.is_finite() && u >= u0 && u <= u1 => u,
+                // Brent needs a continuous g; where it fails, bisect on the sign of g.
+                _ => bisect_crossing(make, branch, u0, u1, &guess, opt.tolerance)?,
+            };
             let (_, freq, eq) = growth(&make(u), Some(&guess), branch)?;
             return Ok(Some(Crossing {
                 speed: u,
@@ -474,6 +489,36 @@ fn search<A: AeroModel>(
         u0 = u1;
     }
     Ok(None)
+}
+
+/// The lowest airspeed in `[lo, hi]` (to `tol`) where the growth rate becomes positive, by
+/// bisection (at most 200 halvings): the fallback of the Brent search where `g(U)` jumps.
+fn bisect_crossing<A: AeroModel>(
+    make: &dyn Fn(f64) -> System<A>,
+    branch: Branch,
+    lo: f64,
+    hi: f64,
+    guess: &StateVec,
+    tol: f64,
+) -> Result<f64> {
+    let (mut a, mut b) = (lo, hi);
+    let mut g = *guess;
+    for _ in 0..200 {
+        if b - a <= tol {
+            return Ok(b);
+        }
+        let m = 0.5 * (a + b);
+        let (gm, _, eq) = growth(&make(m), Some(&g), branch)?;
+        if gm > 0.0 {
+            b = m;
+        } else {
+            a = m;
+            g = eq.state;
+        }
+    }
+    Err(Error::Numerical(format!(
+        "flutter bisection did not reach {tol} m/s in 200 halvings of [{lo}, {hi}] m/s"
+    )))
 }
 
 /// Lowest flutter speed of the systems `make(U)` (one per airspeed) within the sweep.

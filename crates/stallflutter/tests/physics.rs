@@ -1284,3 +1284,33 @@ fn a8_preset_loaded_spring_has_tangent_f_prime_of_the_preset_and_equals_structur
     };
     assert!(top(&m_l) > top(&m_s) * 1.05, "{m_l:?} vs {m_s:?}");
 }
+
+#[test]
+fn eigenvalues_of_a_non_finite_matrix_are_an_error_and_flutter_survives_phase_jumps() {
+    use stallflutter::stability::{eigenvalues, Flutter};
+    // A NaN entry used to hang nalgebra's uncapped Schur iteration.
+    let mut a = DMatrix::<f64>::identity(4, 4);
+    a[(1, 2)] = f64::NAN;
+    let e = eigenvalues(&a).unwrap_err().to_string();
+    assert!(e.contains("non-finite"), "{e}");
+    // A finite matrix: the eigenvalues of a rotation-plus-decay block, to 1e-12.
+    let b = DMatrix::from_row_slice(2, 2, &[-1.0, 2.0, -2.0, -1.0]);
+    let ev = eigenvalues(&b).unwrap();
+    assert!(ev
+        .iter()
+        .all(|l| (l.re + 1.0).abs() < 1e-12 && (l.im.abs() - 2.0).abs() < 1e-12));
+    // At 14.5 and 15 deg of preset the paper case's equilibrium enters the vortex phase during
+    // the sweep, where the growth rate jumps: Brent left its bracket (NaN airspeeds) and the
+    // Newton iteration from the previous equilibrium failed. The search now bisects and
+    // restarts, and reports the non-smooth result.
+    let model = Model::new(&Case::dos_santos_2017()).unwrap();
+    for p in [14.5, 15.0] {
+        let r = model.flutter(p).unwrap();
+        match r.outcome {
+            Flutter::NonSmooth {
+                branch_speeds_m_s, ..
+            } => assert!(branch_speeds_m_s.iter().all(|u| u.is_finite() && *u > 10.0)),
+            o => panic!("{p} deg: {o:?}"),
+        }
+    }
+}
