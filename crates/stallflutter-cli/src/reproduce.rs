@@ -173,7 +173,9 @@ pub fn bifurcation_panels(rows: &[SweepPoint], preset: f64, label: &str) -> Vec<
     vec![pitch, plunge]
 }
 
-fn loops_panels(runs: &[&LoopRun]) -> Vec<Panel> {
+/// Lift and moment loops and phase portraits; the legend only in panel `legend` (0–3), one
+/// whose upper left is free of data.
+fn loops_panels(runs: &[&LoopRun], legend: usize) -> Vec<Panel> {
     let mut cl = panel("Lift loops", "incidence (deg)", "Cl", vec![]);
     let mut cm = panel(
         "Moment loops (elastic axis)",
@@ -198,15 +200,37 @@ fn loops_panels(runs: &[&LoopRun]) -> Vec<Panel> {
         x.iter().copied().zip(y.iter().copied()).collect()
     };
     for (i, r) in runs.iter().enumerate() {
-        let l = lines[i % 3];
-        for (p, x, y) in [
+        // A run that came to rest has a point, not a loop: draw it as a marker.
+        let range = |v: &[f64]| {
+            v.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+                - v.iter().copied().fold(f64::INFINITY, f64::min)
+        };
+        let at_rest = range(&r.pitch_deg) < 0.05;
+        let (l, m, label) = if at_rest {
+            (Line::None, Mark::Circle, format!("{} (at rest)", r.label))
+        } else {
+            (lines[i % 3], Mark::None, r.label.clone())
+        };
+        for (k, (p, x, y)) in [
             (&mut cl, &r.incidence_deg, &r.cl),
             (&mut cm, &r.incidence_deg, &r.cm_ea),
             (&mut pp, &r.pitch_deg, &r.pitch_rate_deg_s),
             (&mut hp, &r.plunge_mm, &r.plunge_rate_mm_s),
-        ] {
-            p.series
-                .push(Series::new(r.label.clone(), zip(x, y), l, Mark::None, i));
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            let xy = if at_rest {
+                zip(x, y).into_iter().take(1).collect()
+            } else {
+                zip(x, y)
+            };
+            let name = if k == legend {
+                label.clone()
+            } else {
+                String::new()
+            };
+            p.series.push(Series::new(name, xy, l, m, i));
         }
     }
     vec![cl, cm, pp, hp]
@@ -748,13 +772,14 @@ fn write_figure_data(out: &Path, fd: &stallflutter::paper::FigureData) -> Result
         ],
         2,
     )?;
-    // Figs. 13-14: loops.
-    for (fig, stem) in [
-        ("fig13", "fig13_loops_15p5ms"),
-        ("fig14", "fig14_loops_12ms"),
+    // Figs. 13-14: loops; the legend where the paper case's loops leave the upper left free
+    // (the lift loops of Fig. 13, the plunge portrait of Fig. 14).
+    for (fig, stem, legend) in [
+        ("fig13", "fig13_loops_15p5ms", 0),
+        ("fig14", "fig14_loops_12ms", 3),
     ] {
         let runs: Vec<&LoopRun> = fd.loops.iter().filter(|l| l.figure == fig).collect();
-        save(&out.join(stem), &loops_panels(&runs), 2)?;
+        save(&out.join(stem), &loops_panels(&runs, legend), 2)?;
         loops_csv(&out.join(format!("{stem}.csv")), &runs)?;
     }
     // Fig. 5: time histories.
