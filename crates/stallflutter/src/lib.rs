@@ -3,7 +3,14 @@
 //! Nonlinear aeroelastic analysis of airfoil sections: a 2-DOF pitch–plunge typical section
 //! with nonlinear springs and a preset incidence, coupled to the 12-state Beddoes–Leishman
 //! dynamic-stall model, after dos Santos, Pereira & Marques (2017), *J. Fluids Struct.* 74,
-//! 19–34. Time simulation, static equilibrium, eigenvalue stability and flutter speed.
+//! 19–34. Time simulation, static equilibrium, eigenvalue stability and flutter speed,
+//! bifurcation sweeps, the prescribed-motion driver, measured-signal tools, and the paper's
+//! reproduction with its checks and the study of its readings ([`paper`]).
+//!
+//! [`Model`] is the facade: one per case, with a method per analysis. Every command of the CLI
+//! and every function of the Python bindings prints or returns a serde record of this crate
+//! ([`records`]), so the two front ends are equal by construction; work budgets are checked up
+//! front ([`budget`]).
 //!
 //! ```
 //! use stallflutter::{Case, Model};

@@ -74,8 +74,23 @@ fn every_paper_check_of_the_paper_case_agrees_as_when_its_readings_were_chosen()
     assert!((u - 13.6).abs() <= 0.1, "linear flutter speed {u} m/s");
     let r = row.fig16_max_ratio.unwrap();
     assert!(r >= 1.05, "max Uc/Uc0 over 0-10 deg {r}");
-    // The summary says which case and readings produced it.
+    // The summary says which case and readings produced it: the reading chosen by the study.
     assert_eq!(s.case, Case::dos_santos_2017());
+    let c = &s.case.conventions;
+    assert_eq!(
+        (
+            c.plunge_length,
+            c.plunge_stiffness,
+            c.damping,
+            c.pitch_spring_reference
+        ),
+        (
+            PlungeLength::Chord,
+            PlungeStiffness::AsPrinted,
+            DampingScaling::PerAirfoilMass,
+            PitchSpringReference::PresetLoaded
+        )
+    );
     assert_eq!(s.total, 14);
 }
 
