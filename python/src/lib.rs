@@ -10,10 +10,12 @@
 //! * [`convert`]: argument parsing shared by all entry points (aerodynamic model, airspeed or
 //!   reduced velocity, preset) and the serde -> Python conversion of library records.
 //! * [`case`]: the `Case` class (construction, serialization, `flutter`, `simulate`,
-//!   `stability`, `sweep`, `sweep_arrays`, `pitching`).
+//!   `stability`, `sweep`, `sweep_arrays`, `continuation`, `pitching`).
 //! * [`simulation`]: the `Simulation` result class (numpy time series + summary dict).
 //! * [`sweep`]: argument resolution and result conversion of `Case.sweep` /
 //!   `Case.sweep_arrays` (the library's bifurcation sweep, as the CLI's `sweep --json`).
+//! * [`continuation`]: argument resolution of `Case.continuation` (the library's limit-cycle
+//!   continuation, as the CLI's `continue --json`).
 //! * [`driver`]: `Case.pitching`, the prescribed-motion driver (the CLI's `pitching --json`),
 //!   and the `Pitching` result class (numpy cycle + summary dict).
 //! * [`reproduce`]: `Case.reproduce` / `Case.readings` (the CLI's `reproduce` and
@@ -21,10 +23,11 @@
 //! * [`functions`]: the module-level functions `pitching`, `reproduce` and `readings` (the
 //!   `Case` methods on a default case).
 //!
-//! Imports go one way: `functions` -> `case` -> (`driver`, `reproduce`, `sweep`,
-//! `simulation`) -> (`convert`, `errors`).
+//! Imports go one way: `functions` -> `case` -> (`continuation`, `driver`, `reproduce`,
+//! `sweep`, `simulation`) -> (`convert`, `errors`).
 
 mod case;
+mod continuation;
 mod convert;
 mod driver;
 mod errors;

@@ -12,11 +12,14 @@ use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+mod continue_cmd;
 mod measured_cmd;
 mod output;
 mod pitching;
 mod plots;
+mod polar_cmd;
 mod reproduce;
+mod ua_driver_cmd;
 
 use output::{create_dir, print_json, write_csv, write_json};
 
@@ -44,6 +47,9 @@ enum Command {
     Stability(StabilityArgs),
     /// Bifurcation diagram: settled response vs airspeed for each preset (up, down, fresh branches).
     Sweep(SweepArgs),
+    /// Continuation of limit cycles: Hopf points and their type, stable and unstable branches with
+    /// Floquet multipliers, folds and other bifurcations.
+    Continue(continue_cmd::ContinueArgs),
     /// Regenerate every analysis of dos Santos et al. (2017) on a case: figures, CSV,
     /// summary.json, report.html; with --readings, the readings study (readings.csv).
     Reproduce(ReproduceArgs),
@@ -60,6 +66,11 @@ enum Command {
     /// Prescribed pitching motion (aerodynamic model alone): converged cycle, loops, and the
     /// comparison with a measured frame (NASA TM-84245 CSV).
     Pitching(pitching::PitchingArgs),
+    /// Airfoil polar (OpenFAST AirfoilInfo or CSV): table, Cn, f(alpha) from the table, UA
+    /// coefficients and the classic Beddoes-Leishman fit.
+    Polar(polar_cmd::PolarArgs),
+    /// Run an OpenFAST UnsteadyAero driver file (.dvr) and write its output in OpenFAST's format.
+    UaDriver(ua_driver_cmd::UaDriverArgs),
     /// Case files.
     Case {
         #[command(subcommand)]
@@ -83,7 +94,9 @@ struct Common {
     /// Case file (TOML); omitted = the embedded dos Santos et al. (2017) case.
     case: Option<PathBuf>,
     /// Aerodynamic model: `bl` (12 states), `bl-attached` (8 states, linear), `wagner`
-    /// (thin airfoil, Jones's Wagner function), `quasi-steady`, `theodorsen` (flutter only).
+    /// (thin airfoil, Jones's Wagner function), `quasi-steady`, `theodorsen` (flutter only),
+    /// `ua-bl-gonzalez`, `ua-bl-minnema-pierce` (OpenFAST UnsteadyAero; need [aero.polar];
+    /// time domain only).
     #[arg(long, value_parser = parse_aero)]
     aero: Option<AeroKind>,
     /// Print one JSON object on stdout instead of tables.
@@ -268,10 +281,13 @@ fn run(cli: Cli) -> Result<()> {
         Command::Simulate(a) => simulate(a),
         Command::Stability(a) => stability(a),
         Command::Sweep(a) => sweep_cmd(a),
+        Command::Continue(a) => continue_cmd::run(a),
         Command::Reproduce(a) => reproduce_cmd(a),
         Command::Measured { command } => measured_cmd::measured(command),
         Command::Identify { command } => measured_cmd::identify(command),
         Command::Pitching(a) => pitching::run(a),
+        Command::Polar(a) => polar_cmd::run(a),
+        Command::UaDriver(a) => ua_driver_cmd::run(a),
         Command::Case { command } => match command {
             CaseCommand::Show => {
                 print!("{}", stallflutter::case::DOS_SANTOS_2017_TOML);
@@ -290,9 +306,8 @@ pub(crate) fn load_case(path: Option<&Path>) -> Result<Case> {
     match path {
         None => Ok(Case::dos_santos_2017()),
         Some(p) => {
-            let text = std::fs::read_to_string(p)
-                .map_err(|e| user(format!("cannot read case file {}: {e}", p.display())))?;
-            Case::from_toml_str(&text).map_err(|e| user(format!("{}: {e}", p.display())))
+            // Reads the case's [aero.polar] file relative to the case file, too.
+            Case::from_toml_file(p).map_err(|e| user(format!("{}: {e}", p.display())))
         }
     }
 }

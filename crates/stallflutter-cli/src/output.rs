@@ -1,5 +1,6 @@
 //! Every file and every JSON document the CLI writes goes through these helpers (figures
-//! through [`crate::plots`]), so that how a file is written is decided in one place.
+//! through [`crate::plots`]), so that how a file is written is decided in one place. Files are
+//! written to a temporary file in the same folder and renamed (no half-written output).
 
 use anyhow::{Context, Result};
 use serde::Serialize;
@@ -10,9 +11,18 @@ pub fn create_dir(dir: &Path) -> Result<()> {
     std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))
 }
 
-/// Write `text` to `path`.
+/// Write `text` to `path` through a temporary file in the same folder.
 pub fn write_text(path: &Path, text: &str) -> Result<()> {
-    std::fs::write(path, text).with_context(|| format!("writing {}", path.display()))
+    write_bytes(path, text.as_bytes())
+}
+
+/// Write `bytes` to `path` through a temporary file in the same folder.
+pub fn write_bytes(path: &Path, bytes: &[u8]) -> Result<()> {
+    let mut name = path.file_name().unwrap_or_default().to_os_string();
+    name.push(".tmp-write");
+    let tmp = path.with_file_name(name);
+    std::fs::write(&tmp, bytes).with_context(|| format!("writing {}", tmp.display()))?;
+    std::fs::rename(&tmp, path).with_context(|| format!("writing {}", path.display()))
 }
 
 /// A record as pretty-printed JSON with a final newline.
@@ -31,8 +41,8 @@ pub fn print_json<T: Serialize>(value: &T) -> Result<()> {
     Ok(())
 }
 
-/// Write a CSV file: the header, then the rows.
-pub fn write_csv<R: AsRef<[String]>>(path: &Path, header: &[&str], rows: &[R]) -> Result<()> {
+/// CSV text: the header, then the rows.
+pub fn csv_text<R: AsRef<[String]>>(header: &[&str], rows: &[R]) -> Result<String> {
     let mut w = csv::Writer::from_writer(Vec::new());
     w.write_record(header)?;
     for r in rows {
@@ -40,8 +50,13 @@ pub fn write_csv<R: AsRef<[String]>>(path: &Path, header: &[&str], rows: &[R]) -
     }
     let bytes = w
         .into_inner()
-        .map_err(|e| anyhow::anyhow!("formatting {}: {e}", path.display()))?;
-    std::fs::write(path, bytes).with_context(|| format!("writing {}", path.display()))
+        .map_err(|e| anyhow::anyhow!("formatting CSV: {e}"))?;
+    Ok(String::from_utf8(bytes)?)
+}
+
+/// Write a CSV file: the header, then the rows.
+pub fn write_csv<R: AsRef<[String]>>(path: &Path, header: &[&str], rows: &[R]) -> Result<()> {
+    write_text(path, &csv_text(header, rows)?)
 }
 
 /// A number in CSV files: 9 significant digits, exponent form.

@@ -1,4 +1,4 @@
-//! Benchmarks of the hot paths: one converged 20 s simulation of the default case at 15.5 m/s
+//! Benchmarks of the hot paths: one converged 20 s simulation of the paper section at 15.5 m/s
 //! (target <= 20 ms), one flutter-speed search at zero preset (target <= 5 ms), and the
 //! right-hand side and Jacobian they are built from, and a small parallel bifurcation sweep.
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
@@ -9,7 +9,13 @@ use stallflutter::system::MAX_STATES;
 use stallflutter::{AeroKind, Case, Model};
 
 fn benches(c: &mut Criterion) {
-    let model = Model::new(&Case::dos_santos_2017()).expect("embedded case");
+    // The paper's section with the generic readings (a stalling LCO at 15.5 m/s), the workload
+    // of the documented figures; the paper case's readings changed after the readings study.
+    let case = Case::from_toml_str(include_str!(
+        "../../../cases/dos-santos-2017-semichord.toml"
+    ))
+    .expect("shipped case");
+    let model = Model::new(&case).expect("shipped case");
     let opt = model.sim_options();
     c.bench_function("simulate_20s_15.5ms_bl", |b| {
         b.iter(|| {

@@ -29,12 +29,17 @@
 //! | `pitching --json`, `pitching --out DIR` → `summary.json` | [`PitchingRecord`] |
 //! | `reproduce --json`, `reproduce --out DIR` → `summary.json` | [`ReproductionSummary`] (of a [`Reproduction`]) |
 //! | `reproduce --readings --out DIR` → `readings.json` | [`ReadingsStudy`] |
+//! | `continue --json`, `continue --out DIR` → `continuation.json` | [`crate::continuation::Continuation`] |
+//! | `polar --json`, `polar --out DIR` → `polar.json` | [`crate::aero::polar::PolarReport`] |
+//! | `ua-driver --json` | [`UaDriverRecord`] |
 
 use crate::driver::{CycleSummary, PitchingCycle};
 use crate::measured::Comparison;
 use crate::stability::Flutter;
 use crate::sweep::SweepPoint;
 use serde::Serialize;
+
+pub use crate::ua_driver::UaDriverRecord;
 
 pub use crate::paper::{
     Fig16Row, PaperCheck, PresetOnset, ReadingRow, ReadingsStudy, Reproduction, ReproductionSummary,
