@@ -2,12 +2,8 @@
 use stallflutter::driver::{DriverOptions, PitchingCycle, PitchingMotion};
 use stallflutter::{AeroKind, Case, Model};
 
-const CASE: &str = include_str!("../../../cases/naca0012-m03.toml");
-
 fn model(kind: AeroKind) -> Model {
-    Model::new(&Case::from_toml_str(CASE).unwrap())
-        .unwrap()
-        .with_aero(kind)
+    Model::new(&Case::naca0012_m03()).unwrap().with_aero(kind)
 }
 
 fn run(kind: AeroKind, mach: f64, k: f64, mean: f64, amp: f64, axis: f64) -> PitchingCycle {
