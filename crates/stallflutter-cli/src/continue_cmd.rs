@@ -2,6 +2,7 @@
 //! (the library's [`stallflutter::continuation`]); this module parses the arguments, prints
 //! the library's record and draws the bifurcation figure.
 
+use crate::output::{create_dir, csv_text, print_json, write_json, write_text};
 use crate::plots::{self, Line, Mark, Panel, Series};
 use crate::{check_preset, model, user, Common};
 use anyhow::{Context, Result};
@@ -159,7 +160,7 @@ pub fn run(a: ContinueArgs) -> Result<()> {
                 );
             }
         }
-        println!("{}", serde_json::to_string_pretty(&record)?);
+        print_json(&record)?;
         return Ok(());
     }
     print_tables(&c, &record);
@@ -240,30 +241,14 @@ fn print_tables(c: &Continuation, r: &ContinuationRecord) {
     }
 }
 
-/// Write `text` to `path` through a temporary file in the same folder.
-fn write_atomic(path: &Path, text: &str) -> Result<()> {
-    let tmp = path.with_extension("tmp");
-    std::fs::write(&tmp, text).with_context(|| format!("writing {}", tmp.display()))?;
-    std::fs::rename(&tmp, path).with_context(|| format!("writing {}", path.display()))
-}
-
-fn csv_text(header: &[&str], rows: &[Vec<String>]) -> Result<String> {
-    let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record(header)?;
-    for r in rows {
-        w.write_record(r)?;
-    }
-    Ok(String::from_utf8(w.into_inner()?)?)
-}
-
 fn write_out(
     dir: &Path,
     c: &Continuation,
     sweep: Option<&[SweepPoint]>,
     reduced: bool,
 ) -> Result<()> {
-    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-    write_atomic(
+    create_dir(dir)?;
+    write_text(
         &dir.join("branch.csv"),
         &csv_text(&BRANCH_COLUMNS, &c.branch_rows())?,
     )?;
@@ -283,7 +268,7 @@ fn write_out(
             ]
         })
         .collect();
-    write_atomic(
+    write_text(
         &dir.join("equilibrium.csv"),
         &csv_text(
             &[
@@ -298,10 +283,7 @@ fn write_out(
             &eq_rows,
         )?,
     )?;
-    write_atomic(
-        &dir.join("continuation.json"),
-        &(serde_json::to_string_pretty(c)? + "\n"),
-    )?;
+    write_json(&dir.join("continuation.json"), c)?;
     let panels = figure(c, sweep, reduced);
     let tmp = dir.join("bifurcation-tmp");
     plots::save(&tmp, &panels, 2)?;

@@ -1,10 +1,10 @@
 //! `stallflutter polar`: read a polar (AirfoilInfo or CSV), print or plot it with the derived
 //! normal force, the separation point inverted from the table and the classic BL fit.
 
+use crate::output::{create_dir, print_json, write_json, write_text};
 use crate::plots::{save, Line, Mark, Panel, Series};
-use crate::ua_driver_cmd::write_atomic;
 use crate::user;
-use anyhow::{Context, Result};
+use anyhow::Result;
 use clap::Args;
 use stallflutter::aero::polar::{kirchhoff, report, Polar, PolarReport};
 use std::path::PathBuf;
@@ -114,7 +114,7 @@ pub fn run(a: PolarArgs) -> Result<()> {
     }
     let r = report(&Arc::new(polar), a.table - 1).map_err(|e| user(e.to_string()))?;
     if let Some(dir) = &a.out {
-        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+        create_dir(dir)?;
         let mut csv = String::from("alpha_deg,cl,cd,cm,cn,f_table,f_fit\n");
         for p in &r.rows {
             csv += &format!(
@@ -122,16 +122,12 @@ pub fn run(a: PolarArgs) -> Result<()> {
                 p.alpha_deg, p.cl, p.cd, p.cm, p.cn, p.f_table, p.f_fit
             );
         }
-        write_atomic(&dir.join("polar.csv"), &csv)?;
-        write_atomic(
-            &dir.join("polar.json"),
-            &(serde_json::to_string_pretty(&r)? + "\n"),
-        )?;
+        write_text(&dir.join("polar.csv"), &csv)?;
+        write_json(&dir.join("polar.json"), &r)?;
         save(&dir.join("polar"), &panels(&r), 2)?;
     }
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&r)?);
-        return Ok(());
+        return print_json(&r);
     }
     let u = &r.ua;
     let d = |x: f64| x.to_degrees();

@@ -1,13 +1,13 @@
 //! `stallflutter ua-driver`: run an OpenFAST UnsteadyAero driver file (`.dvr`) and write the
 //! output in OpenFAST's format; optionally diff it against an OpenFAST output file.
 
+use crate::output::{create_dir, print_json, write_text};
 use crate::user;
-use anyhow::{Context, Result};
+use anyhow::Result;
 use clap::Args;
-use serde_json::json;
 use stallflutter::case::Separation;
-use stallflutter::ua_driver::{self, DriverFile, OutFile};
-use std::path::{Path, PathBuf};
+use stallflutter::ua_driver::{self, DriverFile, OutFile, UaDriverRecord};
+use std::path::PathBuf;
 
 #[derive(Args)]
 pub struct UaDriverArgs {
@@ -40,14 +40,6 @@ fn parse_sep(s: &str) -> std::result::Result<Separation, String> {
     }
 }
 
-/// Write `text` to `path` through a temporary file (no half-written output).
-pub(crate) fn write_atomic(path: &Path, text: &str) -> Result<()> {
-    let tmp = path.with_extension("tmp-write");
-    std::fs::write(&tmp, text).with_context(|| format!("writing {}", tmp.display()))?;
-    std::fs::rename(&tmp, path).with_context(|| format!("writing {}", path.display()))?;
-    Ok(())
-}
-
 pub fn run(a: UaDriverArgs) -> Result<()> {
     let d = DriverFile::from_file(&a.file).map_err(|e| user(e.to_string()))?;
     let r = match a.classic {
@@ -64,22 +56,20 @@ pub fn run(a: UaDriverArgs) -> Result<()> {
             Some(ua_driver::compare(&r, &base).map_err(|e| user(e.to_string()))?)
         }
     };
-    std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
+    create_dir(&a.out)?;
     let name = match a.classic {
         None => format!("{}.out", d.out_root_name),
         Some(Separation::Table) => format!("{}.bl-table.out", d.out_root_name),
         Some(Separation::Fit) => format!("{}.bl-fit.out", d.out_root_name),
     };
     let path = a.out.join(name);
-    write_atomic(&path, &r.to_out_text(!a.legacy_names))?;
+    write_text(&path, &r.to_out_text(!a.legacy_names))?;
     if a.json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(
-                &json!({ "run": r, "file": path.display().to_string(), "comparison": diff })
-            )?
-        );
-        return Ok(());
+        return print_json(&UaDriverRecord {
+            run: &r,
+            file: path.display().to_string(),
+            comparison: diff,
+        });
     }
     let model = match a.classic {
         None => format!("UnsteadyAero UAMod {} ({:?})", d.ua_mod, d.variant),

@@ -6,7 +6,13 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use stallflutter::{Case, Model};
 
 fn benches(c: &mut Criterion) {
-    let model = Model::new(&Case::dos_santos_2017()).expect("embedded case");
+    // The paper's section with the generic readings (a stalling LCO at 15.5 m/s), the workload
+    // of the documented figures; the paper case's readings changed after the readings study.
+    let case = Case::from_toml_str(include_str!(
+        "../../../cases/dos-santos-2017-semichord.toml"
+    ))
+    .expect("shipped case");
+    let model = Model::new(&case).expect("shipped case");
     let mut opt = model.continuation_options(12.0, 25.0);
     opt.preset_deg = 0.0;
     opt.start = stallflutter::continuation::Start::Hopf;

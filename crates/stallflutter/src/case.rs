@@ -2,7 +2,7 @@
 //! embedded dos Santos et al. (2017) case.
 //!
 //! Every table rejects unknown keys. See `docs/model.md` for the meaning of each convention
-//! (A1–A7) and `cases/dos-santos-2017.toml` for a complete, commented example.
+//! (A1–A8) and `cases/dos-santos-2017.toml` for a complete, commented example.
 
 use crate::aero::beddoes_leishman::{AlphaRate, BlParams, TauVReset, VortexLift};
 use crate::error::{check_finite, check_positive};
@@ -12,6 +12,10 @@ use serde::{Deserialize, Serialize};
 
 /// The dos Santos, Pereira & Marques (2017) case (paper Tables 1–2), as TOML.
 pub const DOS_SANTOS_2017_TOML: &str = include_str!("../../../cases/dos-santos-2017.toml");
+
+/// The NACA 0012 case at M = 0.3 of McAlister et al. (1982), NASA TM-84245
+/// (`cases/naca0012-m03.toml`): the default case of the prescribed-motion driver.
+pub const NACA0012_M03_TOML: &str = include_str!("../../../cases/naca0012-m03.toml");
 
 /// A complete case: structure, flow, aerodynamics, conventions and run settings.
 ///
@@ -38,7 +42,7 @@ pub struct Case {
     pub flow: FlowCase,
     /// Aerodynamic model and its parameters.
     pub aero: AeroCase,
-    /// Readings of the paper's ambiguous equations (A1–A6; A7 values live in `flow`/`aero`).
+    /// Readings of the paper's ambiguous equations (A1–A6, A8; A7 values live in `flow`/`aero`).
     #[serde(default)]
     pub conventions: Conventions,
     /// Time-simulation settings.
@@ -170,16 +174,7 @@ impl SectionCase {
                 2.0 * self.zeta_alpha * self.r_alpha.powi(2) * self.omega_alpha_rad_s,
             ],
         ];
-        let printed = match damping {
-            DampingScaling::AsPrinted => d,
-            DampingScaling::PerAirfoilMass | DampingScaling::PerTotalMass => {
-                d.map(|r| r.map(|v| v * m))
-            }
-            DampingScaling::DimensionalSi => [
-                [d[0][0] * m, d[0][1] * m * b],
-                [d[1][0] * m * b, d[1][1] * m * b * b],
-            ],
-        };
+        let printed = damping.printed_from_eq1(d, m, m, b);
         Ok(StructureCase {
             chord_m: self.chord_m,
             airfoil_mass_kg: m,
@@ -443,6 +438,38 @@ pub enum DampingScaling {
     DimensionalSi,
 }
 
+impl DampingScaling {
+    /// The damping matrix of Eq. 1 (1/s) from the printed `d` (the case file's units), for
+    /// airfoil mass `m_a`, total mass `m_t` (kg) and semichord `b` (m).
+    pub fn eq1_from_printed(self, d: [[f64; 2]; 2], m_a: f64, m_t: f64, b: f64) -> [[f64; 2]; 2] {
+        let s = self.scale(m_a, m_t, b);
+        [
+            [d[0][0] / s[0][0], d[0][1] / s[0][1]],
+            [d[1][0] / s[1][0], d[1][1] / s[1][1]],
+        ]
+    }
+
+    /// The inverse of [`DampingScaling::eq1_from_printed`]: the case file's entries for a
+    /// damping matrix of Eq. 1 (1/s).
+    pub fn printed_from_eq1(self, c: [[f64; 2]; 2], m_a: f64, m_t: f64, b: f64) -> [[f64; 2]; 2] {
+        let s = self.scale(m_a, m_t, b);
+        [
+            [c[0][0] * s[0][0], c[0][1] * s[0][1]],
+            [c[1][0] * s[1][0], c[1][1] * s[1][1]],
+        ]
+    }
+
+    /// Printed entry over Eq. 1 entry: 1, `m_a`, `m_t`, or `m_a [[1, b], [b, b²]]` (SI).
+    fn scale(self, m_a: f64, m_t: f64, b: f64) -> [[f64; 2]; 2] {
+        match self {
+            DampingScaling::AsPrinted => [[1.0; 2]; 2],
+            DampingScaling::PerAirfoilMass => [[m_a; 2]; 2],
+            DampingScaling::PerTotalMass => [[m_t; 2]; 2],
+            DampingScaling::DimensionalSi => [[m_a, m_a * b], [m_a * b, m_a * b * b]],
+        }
+    }
+}
+
 /// A6: sign of the tangential force in `Cl` (Eq. 30).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -453,7 +480,30 @@ pub enum LiftTangential {
     AsPrinted,
 }
 
-/// The named readings of the ambiguous parts of the paper (spec A1–A6).
+/// A8: what the hardening pitch spring acts on (the pitch-stiffness term of Eq. 1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PitchSpringReference {
+    /// `r_t² w_t² F(tb)` as printed: the spring law acts on the structural pitch, neutral at
+    /// the preset (the preset only rotates the airfoil in the flow).
+    Structural,
+    /// `r_t² w_t² [F(tb + theta_p) − F(theta_p)]`: the spring is neutral at zero incidence and
+    /// pre-loaded to hold the preset, so the wind-off equilibrium is still `tb = 0` but the
+    /// tangent stiffness there is `F'(theta_p)` (for the paper's cubic, ×1.40 at 10°).
+    PresetLoaded,
+}
+
+impl PitchSpringReference {
+    /// Name as used in case files.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            PitchSpringReference::Structural => "structural",
+            PitchSpringReference::PresetLoaded => "preset-loaded",
+        }
+    }
+}
+
+/// The named readings of the ambiguous parts of the paper (spec A1–A6, A8).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Conventions {
@@ -478,6 +528,9 @@ pub struct Conventions {
     /// A6.
     #[serde(default = "d_lt")]
     pub lift_tangential: LiftTangential,
+    /// A8.
+    #[serde(default = "d_psr")]
+    pub pitch_spring_reference: PitchSpringReference,
 }
 
 fn d_pl() -> PlungeLength {
@@ -501,6 +554,9 @@ fn d_ar() -> AlphaRate {
 fn d_lt() -> LiftTangential {
     LiftTangential::Standard
 }
+fn d_psr() -> PitchSpringReference {
+    PitchSpringReference::Structural
+}
 
 impl Default for Conventions {
     fn default() -> Self {
@@ -512,6 +568,7 @@ impl Default for Conventions {
             tau_v_reset: d_tr(),
             alpha_rate: d_ar(),
             lift_tangential: d_lt(),
+            pitch_spring_reference: d_psr(),
         }
     }
 }
@@ -656,6 +713,13 @@ impl Case {
     pub fn dos_santos_2017() -> Self {
         // The embedded file is part of the build and covered by tests; failure is a bug.
         Self::from_toml_str(DOS_SANTOS_2017_TOML).unwrap_or_else(|e| panic!("embedded case: {e}"))
+    }
+
+    /// The shipped NACA 0012, M = 0.3 case ([`NACA0012_M03_TOML`]), the default case of the
+    /// prescribed-motion driver (`stallflutter pitching`, Python `stallflutter.pitching`).
+    pub fn naca0012_m03() -> Self {
+        // The embedded file is part of the build and covered by tests; failure is a bug.
+        Self::from_toml_str(NACA0012_M03_TOML).unwrap_or_else(|e| panic!("embedded case: {e}"))
     }
 
     /// Read a case file: parse, validate, and read its polar (`[aero.polar] file` relative to
@@ -826,10 +890,11 @@ mod tests {
     use super::*;
 
     #[test]
-    fn embedded_case_parses_and_round_trips() {
-        let c = Case::dos_santos_2017();
-        let again = Case::from_toml_str(&c.to_toml_string()).unwrap();
-        assert_eq!(c, again);
+    fn embedded_cases_parse_and_round_trip() {
+        for c in [Case::dos_santos_2017(), Case::naca0012_m03()] {
+            let again = Case::from_toml_str(&c.to_toml_string()).unwrap();
+            assert_eq!(c, again);
+        }
     }
 
     #[test]

@@ -97,7 +97,7 @@ pub fn equilibrium<A: AeroModel>(
     }
     let (alpha, _) = sys.kinematics(&y);
     let mut nonsmooth = sys.aero.nonsmooth_at(&y[4..], alpha, &mode);
-    for k in sys.section.pitch_law.kinks() {
+    for k in sys.section.pitch_spring_kinks() {
         if (y[1] - k).abs() < 1e-9 {
             nonsmooth.push(format!("pitch spring kink at tb = {k} rad"));
         }
@@ -216,11 +216,35 @@ pub fn balance(a: &mut DMatrix<f64>) {
     }
 }
 
-/// Eigenvalues (1/s) of a real matrix after balancing.
-pub fn eigenvalues(j: &DMatrix<f64>) -> Vec<Complex<f64>> {
+/// Largest number of QR iterations of the Schur decomposition, per row of the matrix.
+pub const SCHUR_ITERATIONS_PER_ROW: usize = 100;
+
+/// Eigenvalues (1/s) of a real matrix after balancing (real Schur form, nalgebra, at most
+/// [`SCHUR_ITERATIONS_PER_ROW`] × n QR iterations). A matrix with a non-finite entry, or a
+/// Schur iteration that does not converge, is an [`Error::Numerical`].
+pub fn eigenvalues(j: &DMatrix<f64>) -> Result<Vec<Complex<f64>>> {
+    if let Some(((r, c), v)) = j
+        .iter()
+        .enumerate()
+        .map(|(k, v)| ((k % j.nrows(), k / j.nrows()), v))
+        .find(|(_, v)| !v.is_finite())
+    {
+        return Err(Error::Numerical(format!(
+            "non-finite Jacobian entry ({r}, {c}) = {v}: no eigenvalues"
+        )));
+    }
     let mut a = j.clone();
     balance(&mut a);
-    a.complex_eigenvalues().iter().copied().collect()
+    let n = a.nrows();
+    let schur =
+        nalgebra::linalg::Schur::try_new(a, f64::EPSILON, SCHUR_ITERATIONS_PER_ROW * n.max(1))
+            .ok_or_else(|| {
+                Error::Numerical(format!(
+                    "the Schur iteration of a {n}x{n} Jacobian did not converge in {} iterations",
+                    SCHUR_ITERATIONS_PER_ROW * n.max(1)
+                ))
+            })?;
+    Ok(schur.complex_eigenvalues().iter().copied().collect())
 }
 
 /// One oscillatory mode of the linearised system.
@@ -296,7 +320,7 @@ pub fn modes_of(ev: &[Complex<f64>]) -> (Vec<Mode>, Vec<f64>) {
 pub fn stability<A: AeroModel>(sys: &System<A>) -> Result<Stability> {
     let eq = equilibrium(sys, None)?;
     let j = jacobian(sys, &eq.state, &eq.mode, Branch::First);
-    let mut ev = eigenvalues(&j);
+    let mut ev = eigenvalues(&j)?;
     ev.sort_by(|a, b| b.re.total_cmp(&a.re));
     let (modes, reals) = modes_of(&ev);
     Ok(Stability {
@@ -374,13 +398,15 @@ struct Crossing {
 
 /// Largest real part among complex pairs (1/s) of the Jacobian `j`, and that pair's frequency
 /// (Hz); `-inf` without complex pairs.
-fn growth_of(j: &DMatrix<f64>) -> (f64, f64) {
-    let ev = eigenvalues(j);
+fn growth_of(j: &DMatrix<f64>) -> Result<(f64, f64)> {
+    let ev = eigenvalues(j)?;
     let (modes, _) = modes_of(&ev);
-    match modes.iter().max_by(|a, b| a.real.total_cmp(&b.real)) {
-        Some(m) => (m.real, m.frequency_hz),
-        None => (f64::NEG_INFINITY, 0.0),
-    }
+    Ok(
+        match modes.iter().max_by(|a, b| a.real.total_cmp(&b.real)) {
+            Some(m) => (m.real, m.frequency_hz),
+            None => (f64::NEG_INFINITY, 0.0),
+        },
+    )
 }
 
 /// One airspeed of the flutter search: its equilibrium (the same for both one-sided
@@ -417,7 +443,14 @@ impl<A: AeroModel> Memo<'_, A> {
         {
             Some(k) => k,
             None => {
-                let eq = equilibrium(&(self.make)(u), guess)?;
+                // From the previous airspeed's equilibrium; if Newton fails from there (near a
+                // switch of the flow phase), from rest at the preset.
+                let sys = (self.make)(u);
+                let eq = match equilibrium(&sys, guess) {
+                    Ok(eq) => eq,
+                    Err(_) if guess.is_some() => equilibrium(&sys, None)?,
+                    Err(e) => return Err(e),
+                };
                 self.points.push(Point {
                     speed: u,
                     eq,
@@ -434,7 +467,7 @@ impl<A: AeroModel> Memo<'_, A> {
             let same = p.jac[1 - b].as_ref() == Some(&j);
             p.growth[b] = Some(match (same, p.growth[1 - b]) {
                 (true, Some(g)) => g,
-                _ => growth_of(&j),
+                _ => growth_of(&j)?,
             });
             p.jac[b] = Some(j);
         }
@@ -473,6 +506,11 @@ fn search<A: AeroModel>(
             let mut last_guess = guess;
             let mut err: Option<Error> = None;
             let f = |u: f64| -> f64 {
+                if !(u.is_finite() && u >= u0 && u <= u1) {
+                    // Brent extrapolated outside the bracket (g is not continuous where the
+                    // equilibrium changes flow phase): report NaN, bisect below.
+                    return f64::NAN;
+                }
                 match memo.growth(u, Some(&last_guess), branch) {
                     Ok((g, _, eq)) => {
                         last_guess = eq;
@@ -496,7 +534,11 @@ fn search<A: AeroModel>(
             if let Some(e) = err {
                 return Err(e);
             }
-            let u = root.map_err(|e| Error::Numerical(format!("Brent flutter search: {e:?}")))?;
+            let u = match root {
+                Ok(u) if u.is_finite() && u >= u0 && u <= u1 => u,
+                // Brent needs a continuous g; where it fails, bisect on the sign of g.
+                _ => bisect_crossing(memo, branch, u0, u1, &guess, opt.tolerance)?,
+            };
             let (_, freq, _) = memo.growth(u, Some(&guess), branch)?;
             return Ok(Some(Crossing {
                 speed: u,
@@ -508,6 +550,36 @@ fn search<A: AeroModel>(
         u0 = u1;
     }
     Ok(None)
+}
+
+/// The lowest airspeed in `[lo, hi]` (to `tol`) where the growth rate becomes positive, by
+/// bisection (at most 200 halvings): the fallback of the Brent search where `g(U)` jumps.
+fn bisect_crossing<A: AeroModel>(
+    memo: &mut Memo<'_, A>,
+    branch: Branch,
+    lo: f64,
+    hi: f64,
+    guess: &StateVec,
+    tol: f64,
+) -> Result<f64> {
+    let (mut a, mut b) = (lo, hi);
+    let mut g = *guess;
+    for _ in 0..200 {
+        if b - a <= tol {
+            return Ok(b);
+        }
+        let m = 0.5 * (a + b);
+        let (gm, _, eq) = memo.growth(m, Some(&g), branch)?;
+        if gm > 0.0 {
+            b = m;
+        } else {
+            a = m;
+            g = eq;
+        }
+    }
+    Err(Error::Numerical(format!(
+        "flutter bisection did not reach {tol} m/s in 200 halvings of [{lo}, {hi}] m/s"
+    )))
 }
 
 /// Lowest flutter speed of the systems `make(U)` (one per airspeed) within the sweep.
@@ -575,13 +647,14 @@ pub fn flutter_speed<A: AeroModel>(
 }
 
 /// Wind-off modes of the structure alone, linearised at the wind-off equilibrium
-/// (`hb = tb = 0`): eigenvalues of `[[0, I], [-M^-1 K, -M^-1 D]]`.
-pub fn wind_off_modes(section: &crate::structure::Section) -> (Vec<Mode>, Vec<f64>) {
+/// (`hb = tb = 0`): eigenvalues of `[[0, I], [-M^-1 K, -M^-1 D]]` (with the pitch spring's
+/// tangent at the section's preset for A8 `preset-loaded`, [`crate::structure::Section::at_preset`]).
+pub fn wind_off_modes(section: &crate::structure::Section) -> Result<(Vec<Mode>, Vec<f64>)> {
     let mi = section.mass_inv;
     let d = section.damping;
     let k = [
         [section.k_plunge * section.plunge_law.slope(0.0), 0.0],
-        [0.0, section.k_pitch * section.pitch_law.slope(0.0)],
+        [0.0, section.k_pitch * section.pitch_spring_slope(0.0)],
     ];
     let mut a = DMatrix::zeros(4, 4);
     a[(0, 2)] = 1.0;
@@ -592,5 +665,5 @@ pub fn wind_off_modes(section: &crate::structure::Section) -> (Vec<Mode>, Vec<f6
             a[(2 + r, 2 + c)] = -(mi[r][0] * d[0][c] + mi[r][1] * d[1][c]);
         }
     }
-    modes_of(&eigenvalues(&a))
+    Ok(modes_of(&eigenvalues(&a)?))
 }

@@ -627,6 +627,18 @@ pub struct ChannelDifference {
     pub at_time_s: f64,
 }
 
+/// `stallflutter ua-driver --json`: the run, the output file it was written to, and its
+/// comparison with a reference output (OpenFAST's), if one was given.
+#[derive(Debug, Clone, Serialize)]
+pub struct UaDriverRecord<'a> {
+    /// The run.
+    pub run: &'a UaDriverRun,
+    /// Path of the written output file.
+    pub file: String,
+    /// Per-channel differences against the reference output.
+    pub comparison: Option<Vec<ChannelDifference>>,
+}
+
 /// Compare a run with a baseline channel by channel (rows at equal times; names matched without
 /// the node prefix). Errors if the times differ.
 pub fn compare(run: &UaDriverRun, base: &OutFile) -> Result<Vec<ChannelDifference>> {

@@ -105,7 +105,10 @@ fn subcritical_hopf_folds_back_and_its_stable_branch_equals_simulation() {
 
 #[test]
 fn paper_case_zero_preset_hopf_equals_flutter_speed_and_lco_equals_simulation() {
-    let model = Model::new(&Case::dos_santos_2017()).unwrap();
+    // The paper's section with the generic readings (A1 semichord, A2 total-mass, A3
+    // per-airfoil-mass, A8 structural), for which this test was written: its LCO at 15.5 m/s
+    // is settled in the case's 20 s run.
+    let model = Model::new(&case("dos-santos-2017-semichord.toml")).unwrap();
     let uf = model.flutter(0.0).unwrap().speed_m_s().expect("flutter");
     let mut opt = model.continuation_options(12.0, 17.0);
     opt.preset_deg = 0.0;

@@ -2,12 +2,8 @@
 use stallflutter::driver::{DriverOptions, PitchingCycle, PitchingMotion};
 use stallflutter::{AeroKind, Case, Model};
 
-const CASE: &str = include_str!("../../../cases/naca0012-m03.toml");
-
 fn model(kind: AeroKind) -> Model {
-    Model::new(&Case::from_toml_str(CASE).unwrap())
-        .unwrap()
-        .with_aero(kind)
+    Model::new(&Case::naca0012_m03()).unwrap().with_aero(kind)
 }
 
 fn run(kind: AeroKind, mach: f64, k: f64, mean: f64, amp: f64, axis: f64) -> PitchingCycle {
@@ -133,7 +129,7 @@ fn small_amplitude_attached_loop_follows_the_linear_frequency_response() {
 
 #[test]
 fn a_cycle_compared_with_its_own_digitized_loop_has_small_errors() {
-    use stallflutter::driver::{compare, FrameConditions, MeasuredFrame};
+    use stallflutter::measured::{compare, FrameConditions, MeasuredFrame};
     // Deep-stall cycle "digitized" like the NASA frames: 80 samples 4.5 deg of phase apart, in
     // loop order, starting mid-downstroke, as (alpha, C) points and as (phase, C) points.
     let c = run(AeroKind::Bl, 0.301, 0.098, 12.0, 9.9, 0.25);

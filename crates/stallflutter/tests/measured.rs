@@ -163,6 +163,11 @@ fn free_decay_identification_recovers_the_wind_off_modes_and_rayleigh_damping() 
     // printed-damping convention divides by m_a, so the case holds m_a C.
     let mut case = Case::dos_santos_2017();
     case.structure.pitch_spring = stallflutter::structure::SpringLaw::Linear;
+    // The identification does not depend on the paper's readings; these keep the rig's
+    // 5 mm plunge disturbance at hb = 5e-3 / b and the air's added mass at ~1 % (A1 chord
+    // doubles the plunge kinematics).
+    case.conventions.plunge_length = stallflutter::case::PlungeLength::Semichord;
+    case.conventions.plunge_stiffness = stallflutter::case::PlungeStiffness::TotalMass;
     let m0 = Model::new(&case).unwrap();
     let (ma, mm, kh, kt) = (
         case.structure.airfoil_mass_kg,
@@ -177,7 +182,7 @@ fn free_decay_identification_recovers_the_wind_off_modes_and_rayleigh_damping() 
     ];
     case.structure.damping = [[c[0][0] * ma, c[0][1] * ma], [c[1][0] * ma, c[1][1] * ma]];
     let model = Model::new(&case).unwrap();
-    let (truth, _) = wind_off_modes(model.section());
+    let (truth, _) = wind_off_modes(model.section()).unwrap();
     // Wind-off free decay (0.1 m/s: aerodynamic stiffness ~1e-5 of the structure's) from a
     // plunge and pitch disturbance, through the rig.
     let mut opt = model.sim_options();

@@ -601,7 +601,7 @@ fn structure_alone_conserves_energy_and_free_decay_matches_exact_modal_solution(
 
     // Modal solution from the library's wind-off eigenvalues: y(t) = sum_k c_k e^{l_k t} v_k,
     // with v_k = [phi, l phi] and phi the null vector of Z(l) = l^2 M + l D + K.
-    let (modes, reals) = wind_off_modes(&s);
+    let (modes, reals) = wind_off_modes(&s).unwrap();
     let mut lams: Vec<Complex<f64>> = Vec::new();
     for md in &modes {
         lams.push(Complex::new(md.real, md.imag));
@@ -880,7 +880,7 @@ fn a1_plunge_length_changes_flutter_speed_but_not_wind_off_modes() {
         assert!((u_lib - u_ind).abs() < 1e-3, "{pl:?}: {u_lib} vs {u_ind}");
         assert!((f_lib - f_ind).abs() < 1e-3, "{pl:?}: {f_lib} vs {f_ind}");
         results.push(u_lib);
-        wind_off.push(wind_off_modes(model.section()));
+        wind_off.push(wind_off_modes(model.section()).unwrap());
     }
     // Spec section 6 (independent prototype, 2 decimals): mu_e w_h^2, b, d/m_a -> 13.36 m/s,
     // 3.55 Hz; tolerance 0.01 (rounding plus prototype differences).
@@ -903,7 +903,7 @@ fn a2_plunge_stiffness_changes_wind_off_frequencies_as_the_2x2_eigenproblem_says
         case.conventions.plunge_stiffness = ps;
         case.structure.damping = [[0.0, 0.0], [0.0, 0.0]]; // undamped natural frequencies
         let model = Model::new(&case).unwrap();
-        let (modes, reals) = wind_off_modes(model.section());
+        let (modes, reals) = wind_off_modes(model.section()).unwrap();
         assert!(reals.is_empty());
         assert_eq!(modes.len(), 2);
         // Independent: det(K - w^2 M) = 0 -> (m11 m22 - m12^2) w^4 - (k1 m22 + k2 m11) w^2 +
@@ -953,7 +953,10 @@ fn char_poly(case: &Case, lam: f64) -> f64 {
     let mu_e = s.total_mass_kg / s.airfoil_mass_kg;
     let rt2 = s.radius_of_gyration.powi(2);
     let xt = s.cg_offset;
-    let k1 = mu_e * s.plunge_frequency_rad_s.powi(2); // default A2
+    let k1 = match case.conventions.plunge_stiffness {
+        PlungeStiffness::TotalMass => mu_e * s.plunge_frequency_rad_s.powi(2),
+        PlungeStiffness::AsPrinted => s.plunge_frequency_rad_s.powi(2),
+    };
     let k2 = rt2 * s.pitch_frequency_rad_s.powi(2);
     let sc = match case.conventions.damping {
         DampingScaling::AsPrinted => 1.0,
@@ -976,8 +979,10 @@ fn a3_damping_as_printed_overdamps_the_upper_mode_per_airfoil_mass_does_not() {
     ] {
         let mut case = Case::dos_santos_2017();
         case.conventions.damping = ds;
+        // The reading of spec section 6's wind-off frequencies quoted below (2.93 / 5.74 Hz).
+        case.conventions.plunge_stiffness = PlungeStiffness::TotalMass;
         let model = Model::new(&case).unwrap();
-        let (modes, reals) = wind_off_modes(model.section());
+        let (modes, reals) = wind_off_modes(model.section()).unwrap();
         // Independent count of real roots of the quartic on the negative axis (all roots of a
         // passive system have Re < 0; |roots| < 1e4 here): sign changes on a fine log grid.
         let mut grid: Vec<f64> = (0..=40000)
@@ -1207,4 +1212,104 @@ fn vortex_counter_advances_at_two_u_over_c_in_a_simulation() {
         }
     }
     assert!(n > 10, "only {n} vortex-phase steps seen");
+}
+
+#[test]
+fn a8_preset_loaded_spring_has_tangent_f_prime_of_the_preset_and_equals_structural_at_zero() {
+    use stallflutter::case::PitchSpringReference;
+    use stallflutter::stability::{equilibrium, jacobian};
+    let mut c = Case::dos_santos_2017();
+    c.conventions.pitch_spring_reference = PitchSpringReference::Structural;
+    let structural = Model::new(&c).unwrap();
+    c.conventions.pitch_spring_reference = PitchSpringReference::PresetLoaded;
+    let loaded = Model::new(&c).unwrap();
+
+    // Zero preset: the two readings are the same equations, so every result is identical.
+    assert_eq!(
+        structural.flutter(0.0).unwrap(),
+        loaded.flutter(0.0).unwrap()
+    );
+    let mut opt = structural.sim_options();
+    opt.duration = 5.0;
+    let a = structural.simulate(15.5, 0.0, &opt).unwrap();
+    let b = loaded.simulate(15.5, 0.0, &opt).unwrap();
+    assert_eq!(a.series.pitch_deg, b.series.pitch_deg);
+    assert_eq!(a.series.plunge_mm, b.series.plunge_mm);
+    assert_eq!(a.summary, b.summary);
+
+    // 10 deg preset at 0.1 m/s: the wind-off equilibrium is still tb = 0 (the spring exerts
+    // no moment there in either reading), and the tangent stiffness there is F'(theta_p)
+    // = 1 + 3 (30.7/6.96) theta_p^2 = 1.403 for preset-loaded, 1 for structural. Checked on
+    // the finite-difference Jacobians of the whole system at the equilibrium: the aerodynamic
+    // parts (the non-circulatory terms are not negligible even at 0.1 m/s) are the same in
+    // both readings up to the tiny difference of the two equilibria, so d(hb'', tb'')/d(tb)
+    // differ by -(M^-1)_{i2} r_t^2 w_t^2 (F' - 1), to 1e-5 relative (measured: 3e-6).
+    let theta_p = 10f64.to_radians();
+    let f_prime = 1.0 + 3.0 * (30.7 / 6.96) * theta_p * theta_p;
+    assert!((f_prime - 1.403).abs() < 1e-3);
+    let jac = |model: &Model| {
+        let sys = model.system(0.1, 10.0).unwrap();
+        let eq = equilibrium(&sys, None).unwrap();
+        assert!(eq.state[1].abs() < 1e-6, "tb = {}", eq.state[1]);
+        (
+            jacobian(&sys, &eq.state, &eq.mode, Branch::First),
+            sys.section,
+        )
+    };
+    let (js, s) = jac(&structural);
+    let (jl, _) = jac(&loaded);
+    for (row, mi) in [(2, s.mass_inv[0][1]), (3, s.mass_inv[1][1])] {
+        let expect = -mi * s.k_pitch * (f_prime - 1.0);
+        let got = jl[(row, 1)] - js[(row, 1)];
+        assert!(
+            (got - expect).abs() < 1e-5 * (mi * s.k_pitch).abs(),
+            "row {row}: {got} vs {expect}"
+        );
+    }
+    // The structural rows of every other column agree to the same accuracy (the readings
+    // differ only in the pitch spring).
+    for r in 2..4 {
+        for c in (0..js.ncols()).filter(|c| *c != 1) {
+            let d = (jl[(r, c)] - js[(r, c)]).abs();
+            assert!(d <= 1e-5 * js[(r, c)].abs().max(1.0), "({r}, {c}): {d}");
+        }
+    }
+    // The spring is preloaded, not shifted: at tb = 0 it exerts no moment in either reading,
+    // and the wind-off modes of preset-loaded at 10 deg are those of a stiffer pitch spring.
+    let (m_s, _) = wind_off_modes(&structural.section().at_preset(theta_p)).unwrap();
+    let (m_l, _) = wind_off_modes(&loaded.section().at_preset(theta_p)).unwrap();
+    let top = |m: &[stallflutter::stability::Mode]| {
+        m.iter().map(|x| x.natural_frequency_hz).fold(0.0, f64::max)
+    };
+    assert!(top(&m_l) > top(&m_s) * 1.05, "{m_l:?} vs {m_s:?}");
+}
+
+#[test]
+fn eigenvalues_of_a_non_finite_matrix_are_an_error_and_flutter_survives_phase_jumps() {
+    use stallflutter::stability::{eigenvalues, Flutter};
+    // A NaN entry used to hang nalgebra's uncapped Schur iteration.
+    let mut a = DMatrix::<f64>::identity(4, 4);
+    a[(1, 2)] = f64::NAN;
+    let e = eigenvalues(&a).unwrap_err().to_string();
+    assert!(e.contains("non-finite"), "{e}");
+    // A finite matrix: the eigenvalues of a rotation-plus-decay block, to 1e-12.
+    let b = DMatrix::from_row_slice(2, 2, &[-1.0, 2.0, -2.0, -1.0]);
+    let ev = eigenvalues(&b).unwrap();
+    assert!(ev
+        .iter()
+        .all(|l| (l.re + 1.0).abs() < 1e-12 && (l.im.abs() - 2.0).abs() < 1e-12));
+    // At 14.5 and 15 deg of preset the paper case's equilibrium enters the vortex phase during
+    // the sweep, where the growth rate jumps: Brent left its bracket (NaN airspeeds) and the
+    // Newton iteration from the previous equilibrium failed. The search now bisects and
+    // restarts, and reports the non-smooth result.
+    let model = Model::new(&Case::dos_santos_2017()).unwrap();
+    for p in [14.5, 15.0] {
+        let r = model.flutter(p).unwrap();
+        match r.outcome {
+            Flutter::NonSmooth {
+                branch_speeds_m_s, ..
+            } => assert!(branch_speeds_m_s.iter().all(|u| u.is_finite() && *u > 10.0)),
+            o => panic!("{p} deg: {o:?}"),
+        }
+    }
 }

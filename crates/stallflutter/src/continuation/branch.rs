@@ -115,7 +115,8 @@ pub(crate) fn make_point(
 ) -> Result<Point, SolveError> {
     let t =
         tangent(&solved.jac, w, orient).map_err(|e| SolveError::NoConvergence(e.to_string()))?;
-    let (mults, triv) = multipliers(&solved.jac, sh.n);
+    let (mults, triv) =
+        multipliers(&solved.jac, sh.n).map_err(|e| SolveError::NoConvergence(e.to_string()))?;
     Ok(Point {
         solved,
         tangent: t,

@@ -39,7 +39,7 @@ pub(crate) fn eq_point(
 ) -> Result<(EqPoint, DMatrix<f64>)> {
     let eq = equilibrium(sys, guess)?;
     let j = jacobian(sys, &eq.state, &eq.mode, Branch::First);
-    let ev = eigenvalues(&j);
+    let ev = eigenvalues(&j)?;
     let (modes, reals) = modes_of(&ev);
     let crit = modes.iter().max_by(|a, b| a.real.total_cmp(&b.real));
     Ok((

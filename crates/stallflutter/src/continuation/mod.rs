@@ -34,7 +34,7 @@
 //! opt.max_points = 12;
 //! let c = model.continuation(&opt)?;
 //! let h = &c.hopf[0];
-//! assert!((h.speed_m_s - 13.3576).abs() < 1e-3 && h.kind == "supercritical");
+//! assert!((h.speed_m_s - 13.6341).abs() < 1e-3 && h.kind == "supercritical");
 //! let first = &c.segments[0].points[0];
 //! assert!(first.stable && first.pitch_amplitude_deg > 0.0);
 //! println!("{}", c.onset().sentence);

@@ -337,12 +337,16 @@ impl<'a> Shooting<'a> {
 
 /// Floquet multipliers of a solved orbit: eigenvalues of the monodromy matrix (the state
 /// block of the Jacobian plus the identity), with the index of the trivial one (closest to 1).
-pub(crate) fn multipliers(jac: &DMatrix<f64>, n: usize) -> (Vec<Complex<f64>>, usize) {
+/// A non-finite monodromy matrix or a Schur iteration that does not converge is an error.
+pub(crate) fn multipliers(
+    jac: &DMatrix<f64>,
+    n: usize,
+) -> crate::Result<(Vec<Complex<f64>>, usize)> {
     let mut m = jac.view((0, 0), (n, n)).into_owned();
     for i in 0..n {
         m[(i, i)] += 1.0;
     }
-    let mut ev = crate::stability::eigenvalues(&m);
+    let mut ev = crate::stability::eigenvalues(&m)?;
     ev.sort_by(|a, b| b.norm().total_cmp(&a.norm()));
     let triv = ev
         .iter()
@@ -354,7 +358,7 @@ pub(crate) fn multipliers(jac: &DMatrix<f64>, n: usize) -> (Vec<Complex<f64>>, u
         })
         .map(|(i, _)| i)
         .unwrap_or(0);
-    (ev, triv)
+    Ok((ev, triv))
 }
 
 /// Tangent of the solution curve at a solved point: the null vector of the `(n+1) x (n+2)`

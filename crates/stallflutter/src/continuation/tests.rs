@@ -15,8 +15,17 @@ use crate::system::{StateVec, MAX_STATES, N_STRUCT};
 use crate::Case;
 use nalgebra::{Complex, DMatrix};
 
+/// The paper's section with the readings these tests were written for,
+/// `cases/dos-santos-2017-semichord.toml` (A1 semichord, A2 total-mass, A3 per-airfoil-mass,
+/// A8 structural; Hopf point at 13.3576 m/s): the paper case's readings before the readings
+/// study of `docs/validation.md`.
 fn paper() -> Model {
-    Model::new(&Case::dos_santos_2017()).unwrap()
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../cases/dos-santos-2017-semichord.toml"
+    );
+    let text = std::fs::read_to_string(path).unwrap();
+    Model::new(&Case::from_toml_str(&text).unwrap()).unwrap()
 }
 
 fn lpw() -> Model {
@@ -44,7 +53,7 @@ fn monodromy(sh: &Shooting<'_>, p: &Point) -> DMatrix<f64> {
 /// The dominant non-trivial multiplier and a real direction of its eigenspace (unscaled).
 fn dominant(sh: &Shooting<'_>, p: &Point) -> (Complex<f64>, StateVec) {
     let m = monodromy(sh, p);
-    let (mu, triv) = multipliers(&p.solved.jac, sh.n);
+    let (mu, triv) = multipliers(&p.solved.jac, sh.n).unwrap();
     let k = (0..mu.len()).find(|&i| i != triv).unwrap();
     let v = eigenvector(&m, mu[k]).unwrap();
     // An eigenvector is defined up to a complex factor: rotate it so that its largest
@@ -155,7 +164,7 @@ fn forward_and_central_differences_agree() {
     sh.fd_step = 1e-5;
     let jc = sh.jacobian(&p.solved.z, &p.solved.mode, &r0).unwrap();
     let d = (&jc - &p.solved.jac).amax() / jc.amax();
-    let (mc, tc) = multipliers(&jc, sh.n);
+    let (mc, tc) = multipliers(&jc, sh.n).unwrap();
     let dm = (mc
         .iter()
         .enumerate()
