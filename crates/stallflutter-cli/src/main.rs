@@ -20,6 +20,7 @@ mod plots;
 mod polar_cmd;
 mod reproduce;
 mod ua_driver_cmd;
+mod vg_cmd;
 
 use output::{create_dir, print_json, write_csv, write_json};
 
@@ -146,11 +147,26 @@ struct SimulateArgs {
 }
 
 #[derive(Args)]
+#[command(group(clap::ArgGroup::new("airspeed").required(true).args(["speed", "reduced_velocity", "speeds"])))]
 struct StabilityArgs {
     #[command(flatten)]
     common: Common,
-    #[command(flatten)]
-    point: Point,
+    /// Airspeed U (m/s).
+    #[arg(long, allow_negative_numbers = true)]
+    speed: Option<f64>,
+    /// Reduced velocity U / (b w_t).
+    #[arg(long, allow_negative_numbers = true)]
+    reduced_velocity: Option<f64>,
+    /// Preset angle (deg); default: the case's preset.
+    #[arg(long, allow_negative_numbers = true)]
+    preset: Option<f64>,
+    /// V-g / V-f diagram over the airspeeds A:B:STEP (m/s, 0 < A < B, inclusive): every
+    /// oscillatory mode tracked by eigenvector continuity, the flutter crossing marked.
+    #[arg(long, value_parser = vg_cmd::parse_speeds)]
+    speeds: Option<(f64, f64, f64)>,
+    /// With --speeds: write vg.csv, vg.json, vg.svg and vg.png into this folder.
+    #[arg(long, requires = "speeds")]
+    out: Option<PathBuf>,
 }
 
 #[derive(Args)]
@@ -471,8 +487,12 @@ fn write_outputs(dir: &Path, sim: &Simulation, summary: &SimulationRecord) -> Re
 
 fn stability(a: StabilityArgs) -> Result<()> {
     let model = model(&a.common)?;
-    let speed = airspeed(&model, a.point.speed, a.point.reduced_velocity)?;
-    let preset = check_preset(a.point.preset.unwrap_or(model.case().structure.preset_deg))?;
+    let preset = check_preset(a.preset.unwrap_or(model.case().structure.preset_deg))?;
+    if let Some((lo, hi, step)) = a.speeds {
+        let rec = model.stability_sweep(&speed_range(lo, hi, step), preset)?;
+        return vg_cmd::report(&rec, a.out.as_deref(), a.common.json);
+    }
+    let speed = airspeed(&model, a.speed, a.reduced_velocity)?;
     let st = model.stability(speed, preset)?;
     if a.common.json {
         return print_json(&st);

@@ -45,6 +45,7 @@ pub mod structure;
 pub mod sweep;
 pub mod system;
 pub mod ua_driver;
+pub mod vg;
 
 pub use case::{AeroKind, Case};
 pub use error::{Error, Result};
@@ -352,6 +353,33 @@ impl Model {
     pub fn stability(&self, speed: f64, preset_deg: f64) -> Result<Stability> {
         self.require_continuous("the eigenvalue analysis (stability)")?;
         stability::stability(&self.system(speed, preset_deg)?)
+    }
+
+    /// V-g / V-f diagram ([`vg`]): the oscillatory modes at the static equilibrium of each
+    /// airspeed of `speeds` (m/s, strictly ascending, at most [`vg::MAX_SPEEDS`]), tracked
+    /// by eigenvector continuity, with the flutter search of [`Model::flutter`] at the preset.
+    pub fn stability_sweep(&self, speeds: &[f64], preset_deg: f64) -> Result<vg::VgRecord> {
+        self.require_continuous("the eigenvalue analysis (stability)")?;
+        vg::check_speeds(speeds)?;
+        for &u in speeds {
+            self.check_speed(u)?;
+        }
+        check_preset(preset_deg)?;
+        let td = self.time_domain()?;
+        let make = |u: f64| self.system_with(td, u, preset_deg);
+        let (points, modes) = vg::sweep(&make, speeds)?;
+        let flutter = self.flutter(preset_deg)?.record();
+        let flutter_mode = flutter
+            .flutter_speed_m_s
+            .and_then(|u| vg::crossing_mode(&modes, u));
+        Ok(vg::VgRecord {
+            aero: self.kind.as_str(),
+            preset_deg,
+            points,
+            modes,
+            flutter,
+            flutter_mode,
+        })
     }
 
     /// Flutter-search options from the case's `[flutter]` table.

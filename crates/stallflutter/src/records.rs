@@ -25,6 +25,7 @@
 //! | `flutter --json` | [`FlutterRecords`] (one [`FlutterRecord`] per preset) |
 //! | `simulate --json`, `simulate --out DIR` → `summary.json` | [`SimulationRecord`] |
 //! | `stability --json` | [`StabilityRecord`] |
+//! | `stability --speeds A:B:STEP --json`, `stability --speeds … --out DIR` → `vg.json` | [`VgRecord`] |
 //! | `sweep --json` | [`SweepRecord`] |
 //! | `pitching --json`, `pitching --out DIR` → `summary.json` | [`PitchingRecord`] |
 //! | `reproduce --json`, `reproduce --out DIR` → `summary.json` | [`ReproductionSummary`] (of a [`Reproduction`]) |
@@ -40,6 +41,7 @@ use crate::sweep::SweepPoint;
 use serde::Serialize;
 
 pub use crate::ua_driver::UaDriverRecord;
+pub use crate::vg::VgRecord;
 
 pub use crate::paper::{
     Fig16Row, PaperCheck, PresetOnset, ReadingRow, ReadingsStudy, Reproduction, ReproductionSummary,

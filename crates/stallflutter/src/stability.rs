@@ -36,14 +36,19 @@ pub struct Equilibrium<A: AeroModel> {
     pub nonsmooth: Vec<String>,
 }
 
-/// Finite-difference step for state `i`.
-fn fd_step<A: AeroModel>(sys: &System<A>, i: usize, y: &StateVec) -> f64 {
-    let scale = match i {
+/// Typical magnitude of state `i` (1 for `hb`, `tb`; the pitch frequency for their rates; the
+/// aerodynamic model's scale for its states).
+pub(crate) fn state_scale<A: AeroModel>(sys: &System<A>, i: usize) -> f64 {
+    match i {
         0 | 1 => 1.0,
         2 | 3 => sys.section.omega_pitch,
         _ => sys.aero.state_scale(i - 4),
-    };
-    1e-6 * (scale + y[i].abs())
+    }
+}
+
+/// Finite-difference step for state `i`.
+fn fd_step<A: AeroModel>(sys: &System<A>, i: usize, y: &StateVec) -> f64 {
+    1e-6 * (state_scale(sys, i) + y[i].abs())
 }
 
 /// Jacobian `df/dy` at `y` by central differences, with the mode frozen and the given branch.
