@@ -1,6 +1,7 @@
 //! Journal-style figures (SVG and PNG) with a bundled font (DejaVu Sans): no system libraries.
 
 use anyhow::{anyhow, Result};
+use plotters::coord::ranged1d::{BoldPoints, ValueFormatter};
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -145,29 +146,238 @@ where
         .map_err(|e| anyhow!("plot: {e:?}"))
 }
 
+/// Tick label of `v` on an axis spanning `span`: plotters' format, with values within 1e-9
+/// of the span of zero printed as `0` (never `-0.0`).
+pub fn tick_label(v: f64, span: f64) -> String {
+    let v = if v.abs() <= 1e-9 * span.abs() { 0.0 } else { v };
+    let s = <RangedCoordf64 as ValueFormatter<f64>>::format(&v);
+    match s.strip_prefix('-') {
+        Some(rest) if rest.chars().all(|c| c == '0' || c == '.') => rest.to_string(),
+        _ => s,
+    }
+}
+
+/// Reduce a series with ascending `x` for drawing `columns` pixel columns wide over
+/// `[x0, x1]`: per column, the first, lowest, highest and last point in their order (min/max
+/// decimation: every extreme of the signal is kept, so no beating or aliasing appears).
+/// Series with at most `4 * columns` points, or whose `x` is not ascending (loops), are
+/// returned unchanged.
+pub fn decimate(xy: &[(f64, f64)], x0: f64, x1: f64, columns: usize) -> Vec<(f64, f64)> {
+    let columns = columns.max(1);
+    if xy.len() <= 4 * columns || !(x1 > x0) || xy.windows(2).any(|w| w[1].0 < w[0].0) {
+        return xy.to_vec();
+    }
+    let col = |x: f64| {
+        (((x - x0) / (x1 - x0) * columns as f64).floor() as i64).clamp(0, columns as i64 - 1)
+    };
+    let mut out = Vec::with_capacity(4 * columns + 4);
+    let mut i = 0;
+    while i < xy.len() {
+        let c = col(xy[i].0);
+        let mut j = i;
+        let (mut lo, mut hi) = (i, i);
+        while j < xy.len() && col(xy[j].0) == c {
+            if xy[j].1 < xy[lo].1 {
+                lo = j;
+            }
+            if xy[j].1 > xy[hi].1 {
+                hi = j;
+            }
+            j += 1;
+        }
+        let mut idx = [i, lo, hi, j - 1];
+        idx.sort_unstable();
+        let mut last = usize::MAX;
+        for k in idx {
+            if k != last {
+                out.push(xy[k]);
+                last = k;
+            }
+        }
+        i = j;
+    }
+    out
+}
+
+/// Where the legend goes: the first corner (upper left, upper right, lower left, lower right)
+/// whose box covers no data; if every corner does, `Err(h)`: the legend box's height in
+/// pixels, for headroom above the data.
+fn legend_corner(
+    boxes: &[SeriesLabelPosition],
+    dim: (u32, u32),
+    legend: (i32, i32),
+    pixels: &[Vec<(i32, i32)>],
+) -> std::result::Result<SeriesLabelPosition, i32> {
+    let (w, h) = legend;
+    let (aw, ah) = (dim.0 as i32, dim.1 as i32);
+    for pos in boxes {
+        let (bx, by) = match pos {
+            SeriesLabelPosition::UpperLeft => (5, 5),
+            SeriesLabelPosition::UpperRight => (aw - w - 5, 5),
+            SeriesLabelPosition::LowerLeft => (5, ah - h - 5),
+            _ => (aw - w - 5, ah - h - 5),
+        };
+        // A few pixels of clearance around the box.
+        let inside =
+            |&(x, y): &(i32, i32)| x >= bx - 3 && x <= bx + w + 3 && y >= by - 3 && y <= by + h + 3;
+        let covered = pixels.iter().any(|line| {
+            line.iter().any(inside)
+                || line.windows(2).any(|seg| {
+                    // Sample the segment every 2 px.
+                    let (a, b) = (seg[0], seg[1]);
+                    let n = ((b.0 - a.0).abs().max((b.1 - a.1).abs()) / 2).clamp(1, 2000);
+                    (1..n).any(|k| {
+                        let t = k as f64 / n as f64;
+                        inside(&(
+                            a.0 + ((b.0 - a.0) as f64 * t) as i32,
+                            a.1 + ((b.1 - a.1) as f64 * t) as i32,
+                        ))
+                    })
+                })
+        });
+        if !covered {
+            return Ok(pos.clone());
+        }
+    }
+    Err(h)
+}
+
 fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Panel) -> Result<()>
 where
     DB::ErrorType: 'static,
 {
-    let (x0, x1, y0, y1) = bounds(p);
-    let mut chart = axes(area, &p.title, x0..x1, y0..y1, 62)?;
+    let (x0, x1, y0, mut y1) = bounds(p);
+    let inner = area
+        .margin(12, 12, 12, 12)
+        .titled(&p.title, ("sans-serif", 18))
+        .map_err(|e| anyhow!("plot: {e:?}"))?;
+    let label_font: TextStyle = ("sans-serif", 14).into_font().into();
+    // Room for the widest tick label, the tick marks and the axis description.
+    let y_area = |y0: f64, y1: f64| -> u32 {
+        let r: RangedCoordf64 = (y0..y1).into();
+        let wmax = r
+            .key_points(BoldPoints(11))
+            .iter()
+            .map(|&v| {
+                inner
+                    .estimate_text_size(&tick_label(v, y1 - y0), &label_font)
+                    .map(|d| d.0)
+                    .unwrap_or(40)
+            })
+            .max()
+            .unwrap_or(40);
+        (wmax + 36).max(56)
+    };
+    let build = |y0: f64, y1: f64| {
+        ChartBuilder::on(&inner)
+            .x_label_area_size(42)
+            .y_label_area_size(y_area(y0, y1))
+            .build_cartesian_2d(x0..x1, y0..y1)
+            .map_err(|e| anyhow!("plot: {e:?}"))
+    };
+    let mut chart = build(y0, y1)?;
+    // Legend: a corner free of data, else headroom above the data for it.
+    let named: Vec<&str> = p
+        .series
+        .iter()
+        .filter(|s| !s.name.is_empty())
+        .map(|s| s.name.as_str())
+        .collect();
+    let legend_font: TextStyle = ("sans-serif", 13).into_font().into();
+    let mut legend_pos = SeriesLabelPosition::UpperLeft;
+    let plot_w = chart.plotting_area().dim_in_pixel().0 as usize;
+    let decimated: Vec<Vec<(f64, f64)>> = p
+        .series
+        .iter()
+        .map(|s| decimate(&s.xy, x0, x1, plot_w))
+        .collect();
+    if !named.is_empty() {
+        let mut text = MultiLineText::<(i32, i32), &str>::new((0, 0), &legend_font);
+        for n in &named {
+            text.push_line(*n);
+        }
+        let (tw, th) = text
+            .estimate_dimension()
+            .unwrap_or((200, 20 * named.len() as i32));
+        let legend = (tw + 30 + 20, th + 20);
+        let to_px = |chart: &ChartContext<'_, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>| {
+            let (bx, by) = chart.plotting_area().get_base_pixel();
+            decimated
+                .iter()
+                .map(|xy| {
+                    xy.iter()
+                        .map(|&pt| {
+                            let (x, y) = chart.backend_coord(&pt);
+                            (x - bx, y - by)
+                        })
+                        .collect::<Vec<_>>()
+                })
+                .collect::<Vec<_>>()
+        };
+        let corners = [
+            SeriesLabelPosition::UpperLeft,
+            SeriesLabelPosition::UpperRight,
+            SeriesLabelPosition::LowerLeft,
+            SeriesLabelPosition::LowerRight,
+        ];
+        let dim = chart.plotting_area().dim_in_pixel();
+        match legend_corner(&corners, dim, legend, &to_px(&chart)) {
+            Ok(pos) => legend_pos = pos,
+            Err(h) => {
+                // Raise the top of the y range so the data stay below the legend box.
+                let top = p
+                    .series
+                    .iter()
+                    .flat_map(|s| s.xy.iter().map(|q| q.1))
+                    .fold(f64::NEG_INFINITY, f64::max);
+                let f = ((h + 14) as f64 / dim.1 as f64).min(0.8);
+                y1 = (top - f * y0) / (1.0 - f);
+                chart = build(y0, y1)?;
+            }
+        }
+    }
+    let (xs, ys) = (x1 - x0, y1 - y0);
+    let fx = move |v: &f64| tick_label(*v, xs);
+    let fy = move |v: &f64| tick_label(*v, ys);
+    // As many x tick labels as fit side by side (11 at most).
+    let xr: RangedCoordf64 = (x0..x1).into();
+    let n_x = (2..=11)
+        .rev()
+        .find(|&n| {
+            let keys = xr.key_points(BoldPoints(n));
+            let w: u32 = keys
+                .iter()
+                .map(|&v| {
+                    inner
+                        .estimate_text_size(&tick_label(v, xs), &label_font)
+                        .map(|d| d.0 + 14)
+                        .unwrap_or(60)
+                })
+                .max()
+                .unwrap_or(0);
+            (keys.len() as u32) * w <= plot_w as u32
+        })
+        .unwrap_or(2);
     chart
         .configure_mesh()
+        .x_labels(n_x)
         .x_desc(&p.xlabel)
         .y_desc(&p.ylabel)
+        .x_label_formatter(&fx)
+        .y_label_formatter(&fy)
         .label_style(("sans-serif", 14))
         .axis_desc_style(("sans-serif", 15))
         .light_line_style(RGBColor(235, 235, 235))
         .draw()
         .map_err(|e| anyhow!("plot: {e:?}"))?;
-    for s in &p.series {
+    for (s, xy) in p.series.iter().zip(&decimated) {
         let c = color(s.style);
         let st = ShapeStyle {
             color: c.to_rgba(),
             filled: false,
             stroke_width: 2,
         };
-        let pts = s.xy.clone();
+        let pts = xy.clone();
         let anno = match s.line {
             Line::Solid => chart
                 .draw_series(LineSeries::new(pts.clone(), st))
@@ -268,7 +478,7 @@ where
             .background_style(WHITE.mix(0.85))
             .border_style(RGBColor(160, 160, 160))
             .label_font(("sans-serif", 13))
-            .position(SeriesLabelPosition::UpperLeft)
+            .position(legend_pos)
             .draw()
             .map_err(|e| anyhow!("plot: {e:?}"))?;
     }
