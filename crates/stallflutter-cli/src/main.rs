@@ -13,6 +13,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 mod continue_cmd;
+mod history;
 mod measured_cmd;
 mod output;
 mod pitching;
@@ -165,7 +166,7 @@ struct StabilityArgs {
     #[arg(long, value_parser = vg_cmd::parse_speeds)]
     speeds: Option<(f64, f64, f64)>,
     /// With --speeds: write vg.csv, vg.json, vg.svg and vg.png into this folder.
-    #[arg(long, requires = "speeds")]
+    #[arg(long)]
     out: Option<PathBuf>,
 }
 
@@ -457,7 +458,10 @@ fn simulate(a: SimulateArgs) -> Result<()> {
         println!("  growth rate (1/s)  {g:.5}");
     }
     if let Some(dir) = &a.out {
-        println!("  wrote {}/timeseries.csv and summary.json", dir.display());
+        println!(
+            "  wrote {}/timeseries.csv, timeseries.svg, timeseries.png and summary.json",
+            dir.display()
+        );
     }
     Ok(())
 }
@@ -482,6 +486,16 @@ fn write_outputs(dir: &Path, sim: &Simulation, summary: &SimulationRecord) -> Re
         rows.push(rec);
     }
     write_csv(&dir.join("timeseries.csv"), &header, &rows)?;
+    let label = format!(
+        ", U = {} m/s, preset {} deg",
+        summary.speed_m_s, summary.preset_deg
+    );
+    plots::save_sized(
+        &dir.join("timeseries"),
+        &history::history_panels(ts, &label),
+        1,
+        (900, 250),
+    )?;
     write_json(&dir.join("summary.json"), summary)
 }
 
@@ -491,6 +505,11 @@ fn stability(a: StabilityArgs) -> Result<()> {
     if let Some((lo, hi, step)) = a.speeds {
         let rec = model.stability_sweep(&speed_range(lo, hi, step), preset)?;
         return vg_cmd::report(&rec, a.out.as_deref(), a.common.json);
+    }
+    if a.out.is_some() {
+        return Err(user(
+            "--out writes the V-g diagram: it needs --speeds A:B:STEP",
+        ));
     }
     let speed = airspeed(&model, a.speed, a.reduced_velocity)?;
     let st = model.stability(speed, preset)?;

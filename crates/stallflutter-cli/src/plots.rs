@@ -164,7 +164,8 @@ pub fn tick_label(v: f64, span: f64) -> String {
 /// returned unchanged.
 pub fn decimate(xy: &[(f64, f64)], x0: f64, x1: f64, columns: usize) -> Vec<(f64, f64)> {
     let columns = columns.max(1);
-    if xy.len() <= 4 * columns || !(x1 > x0) || xy.windows(2).any(|w| w[1].0 < w[0].0) {
+    let bad_range = !(x1 - x0).is_finite() || x1 <= x0;
+    if xy.len() <= 4 * columns || bad_range || xy.windows(2).any(|w| w[1].0 < w[0].0) {
         return xy.to_vec();
     }
     let col = |x: f64| {
@@ -358,9 +359,13 @@ where
             (keys.len() as u32) * w <= plot_w as u32
         })
         .unwrap_or(2);
+    // As many y tick labels as fit one above the other with a gap (11 at most).
+    let plot_h = chart.plotting_area().dim_in_pixel().1;
+    let n_y = ((plot_h / 28) as usize).clamp(2, 11);
     chart
         .configure_mesh()
         .x_labels(n_x)
+        .y_labels(n_y)
         .x_desc(&p.xlabel)
         .y_desc(&p.ylabel)
         .x_label_formatter(&fx)
@@ -513,10 +518,15 @@ where
 
 /// Write `stem.svg` and `stem.png` with the panels on a grid of `cols` columns.
 pub fn save(stem: &Path, panels: &[Panel], cols: usize) -> Result<()> {
+    save_sized(stem, panels, cols, (560, 420))
+}
+
+/// [`save`] with panels of `panel` = (width, height) pixels.
+pub fn save_sized(stem: &Path, panels: &[Panel], cols: usize, panel: (u32, u32)) -> Result<()> {
     register_font();
     let cols = cols.max(1);
     let rows = panels.len().div_ceil(cols) as u32;
-    let size = (560 * cols as u32, 420 * rows);
+    let size = (panel.0 * cols as u32, panel.1 * rows);
     let svg = stem.with_extension("svg");
     draw_all(
         SVGBackend::new(&svg, size).into_drawing_area(),
@@ -680,4 +690,51 @@ where
     .map_err(|e| anyhow!("plot: {e:?}"))?;
     root.present().map_err(|e| anyhow!("plot: {e:?}"))?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ticks_never_print_negative_zero() {
+        assert_eq!(tick_label(-1e-17, 1.0), "0.0");
+        assert_eq!(tick_label(-0.0, 2.0), "0.0");
+        assert_eq!(tick_label(-0.5, 2.0), "-0.5");
+        assert_eq!(tick_label(250.0, 500.0), "250.0");
+    }
+
+    /// A beating-free sine sampled far finer than the pixel columns: every column keeps its
+    /// extremes, so the drawn envelope is the signal's (sampling every k-th point would make
+    /// it beat).
+    #[test]
+    fn min_max_decimation_keeps_every_extreme() {
+        let n = 200_000;
+        let xy: Vec<(f64, f64)> = (0..n)
+            .map(|i| {
+                let t = i as f64 * 1e-4;
+                (t, (2.0 * std::f64::consts::PI * 3.38 * t).sin())
+            })
+            .collect();
+        let cols = 500;
+        let d = decimate(&xy, 0.0, 20.0, cols);
+        assert!(d.len() <= 4 * cols && d.len() >= 2 * cols, "{}", d.len());
+        // Per column, the extremes are those of the full signal.
+        let col = |x: f64| ((x / 20.0 * cols as f64).floor() as usize).min(cols - 1);
+        let extremes = |pts: &[(f64, f64)]| {
+            let mut e = vec![(f64::INFINITY, f64::NEG_INFINITY); cols];
+            for &(x, y) in pts {
+                let c = &mut e[col(x)];
+                *c = (c.0.min(y), c.1.max(y));
+            }
+            e
+        };
+        assert_eq!(extremes(&xy), extremes(&d));
+        // Ascending x is kept; loops (non-ascending x) and short series are not decimated.
+        assert!(d.windows(2).all(|w| w[1].0 >= w[0].0));
+        let lp: Vec<(f64, f64)> = (0..10_000)
+            .map(|i| ((i as f64).cos(), (i as f64).sin()))
+            .collect();
+        assert_eq!(decimate(&lp, -1.0, 1.0, 100), lp);
+    }
 }
