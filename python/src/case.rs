@@ -273,6 +273,61 @@ impl PyCase {
         to_py(py, &st)
     }
 
+    /// V-g / V-f diagram, as `stallflutter stability --speeds A:B:STEP --json`: the
+    /// oscillatory modes of the linearised system at the static equilibrium of each airspeed,
+    /// tracked across airspeeds by eigenvector continuity (modal assurance criterion), with the
+    /// flutter search of `flutter` at the same preset.
+    ///
+    /// Args:
+    ///     speeds: airspeeds U (m/s), strictly ascending, 2 to 10000 of them: an iterable of
+    ///         numbers (list, tuple, numpy array, ...).
+    ///     preset_deg: preset angle (deg); `None` = the case's `structure.preset_deg`.
+    ///     aero: a time-domain model (`"bl"`, `"bl-attached"`, `"wagner"`,
+    ///         `"quasi-steady"`); `None` = the case's `[aero] model`.
+    ///
+    /// Returns:
+    ///     dict equal to the CLI's JSON (`aero`, `preset_deg`, `points`, `modes`, `flutter`,
+    ///     `flutter_mode`), except that each mode's `speed_m_s`, `frequency_hz`,
+    ///     `damping_ratio`, `real_per_s` and `mac_previous` are 1-D numpy arrays. Real
+    ///     (non-oscillatory) eigenvalues are in `points[k]["real_eigenvalues_per_s"]`.
+    ///
+    /// Raises:
+    ///     ArgumentError: fewer than 2 or more than 10000 airspeeds, not ascending, not
+    ///         finite or <= 0, above Mach 0.7; a bad preset or `aero`.
+    #[pyo3(
+        signature = (speeds, preset_deg = Some(0.0), aero = Some("bl")),
+        text_signature = "($self, speeds, preset_deg=0.0, aero='bl')"
+    )]
+    fn stability_sweep<'py>(
+        &self,
+        py: Python<'py>,
+        speeds: &Bound<'py, PyAny>,
+        preset_deg: Option<f64>,
+        aero: Option<&str>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let m = model(py, &self.inner, aero)?;
+        let p = preset(&self.inner, preset_deg);
+        let u = crate::sweep::numbers(speeds, "speeds")?;
+        let rec = py
+            .detach(|| m.stability_sweep(&u, p))
+            .map_err(|e| run_err(py, e))?;
+        let d = to_py(py, &rec)?;
+        for mode in d.get_item("modes")?.try_iter()? {
+            let mode = mode?;
+            for k in [
+                "speed_m_s",
+                "frequency_hz",
+                "damping_ratio",
+                "real_per_s",
+                "mac_previous",
+            ] {
+                let v: Vec<f64> = mode.get_item(k)?.extract()?;
+                mode.set_item(k, numpy::PyArray1::from_vec(py, v))?;
+            }
+        }
+        Ok(d)
+    }
+
     /// Bifurcation diagram: the settled response over airspeed for each preset, along the
     /// `up`, `down` and `fresh` branches, as `stallflutter sweep --json`.
     ///
@@ -299,7 +354,8 @@ impl PyCase {
     ///     `aero` (the model used) and `points`, a list of dicts with `preset_deg`,
     ///     `speed_m_s`, `branch`, `pitch_max_deg`, `pitch_min_deg`, `plunge_max_mm`,
     ///     `plunge_min_mm`, `frequency_hz` (`None` if there is no dominant frequency) and
-    ///     `response` (`"decaying"`, `"lco"`, `"growing"`, `"diverging"`, `"irregular"`),
+    ///     `response` (`"decaying"`, `"lco"`, `"growing"`, `"settling"`, `"diverging"`,
+    ///     `"irregular"`, `"too-short"`),
     ///     ordered by preset (as given), branch (up, down, fresh), airspeed (ascending).
     ///
     /// Raises:

@@ -44,7 +44,7 @@ pub(crate) const SWEEP_FIELDS: [&str; 16] = {
 
 /// `name`'s numbers: a number or an iterable of numbers (lists, tuples, numpy arrays, ...).
 /// Strings are refused (they are iterable, but never meant as numbers).
-fn numbers(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec<f64>> {
+pub(crate) fn numbers(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec<f64>> {
     let type_name = |o: &Bound<'_, PyAny>| -> String {
         o.get_type()
             .name()

@@ -36,7 +36,9 @@ _TimeDomainAero = Literal["bl", "bl-attached", "wagner", "quasi-steady"]
 """The time-domain models: `simulate`, `stability`, `sweep`, `pitching` (`"theodorsen"` is
 frequency-domain, for the flutter search only, and raises `ArgumentError` there)."""
 _Branch = Literal["up", "down", "fresh"]
-_Response = Literal["decaying", "lco", "growing", "diverging", "irregular"]
+_Response = Literal[
+    "decaying", "lco", "growing", "settling", "diverging", "irregular", "too-short"
+]
 
 class _SweepPoint(TypedDict):
     """One point of `Case.sweep(...)["points"]` (as in `stallflutter sweep --json`; the
@@ -173,6 +175,18 @@ class Case:
 
         Returns a dict with `speed_m_s`, `alpha_deg`, `pitch_deg`, `plunge_hb`,
         `eigenvalues` (list of `[re, im]`), `modes`, `real_eigenvalues` and `nonsmooth`.
+        """
+    def stability_sweep(
+        self,
+        speeds: Iterable[SupportsFloat],
+        preset_deg: float | None = 0.0,
+        aero: _TimeDomainAero | None = "bl",
+    ) -> dict[str, Any]:
+        """V-g / V-f diagram, as `stallflutter stability --speeds A:B:STEP --json`.
+
+        Returns the CLI's dict (`aero`, `preset_deg`, `points`, `modes`, `flutter`,
+        `flutter_mode`); each mode's `speed_m_s`, `frequency_hz`, `damping_ratio`,
+        `real_per_s` and `mac_previous` are 1-D numpy arrays.
         """
     def sweep(
         self,

@@ -78,7 +78,7 @@ def test_summary_is_consistent_with_arrays():
     w = (sim.t >= lo - 1e-12) & (sim.t <= hi + 1e-12)
     assert s["pitch_max_deg"] == pytest.approx(sim.pitch_deg[w].max(), rel=1e-12)
     assert s["pitch_min_deg"] == pytest.approx(sim.pitch_deg[w].min(), rel=1e-12)
-    assert s["response"] in {"decaying", "lco", "growing", "diverging", "irregular"}
+    assert s["response"] in {"decaying", "lco", "growing", "diverging", "irregular", "settling", "too-short"}
 
 
 def test_deterministic():
@@ -163,7 +163,7 @@ def test_sweep_arrays_dtypes_and_shapes():
         else:
             assert col.dtype == np.float64, name
     assert set(a["branch"]) == {"up", "down", "fresh"}
-    assert set(a["response"]) <= {"decaying", "lco", "growing", "diverging", "irregular"}
+    assert set(a["response"]) <= {"decaying", "lco", "growing", "diverging", "irregular", "settling", "too-short"}
     np.testing.assert_array_equal(a["pitch_pp_deg"], a["pitch_max_deg"] - a["pitch_min_deg"])
     np.testing.assert_array_equal(a["plunge_pp_mm"], a["plunge_max_mm"] - a["plunge_min_mm"])
     for name in ("preset_deg", "speed_m_s", "pitch_max_deg", "pitch_min_deg", "incidence_max_deg"):

@@ -442,6 +442,17 @@ fn simulate(a: SimulateArgs) -> Result<()> {
         s.window_s[0], s.window_s[1], s.cycles
     );
     println!("  response           {}", s.response.as_str());
+    match s.response.as_str() {
+        "too-short" => println!(
+            "  warning: fewer than {} cycles in the settled window: no class and no frequency; \
+             run longer (--duration)",
+            stallflutter::response::MIN_CYCLES
+        ),
+        "growing" | "settling" => println!(
+            "  note: the envelope has not settled by the end of the run; run longer (--duration)"
+        ),
+        _ => {}
+    }
     println!(
         "  pitch  (deg)       mean {:>9.4}   peak-to-peak {:>9.4}   [{:.4}, {:.4}]",
         s.pitch_mean_deg, s.pitch_pp_deg, s.pitch_min_deg, s.pitch_max_deg

@@ -478,6 +478,61 @@ fn onset_cmd(a: MeasuredArgs) -> Result<()> {
             .iter()
             .map(|p| (p.0, p.1 * p.1))
             .collect();
+        let mut amp_series = vec![Series::new("measured", amp, Line::None, Mark::Circle, 0)];
+        let mut damp_series = vec![Series::new(
+            "measured",
+            est.damping_points.clone(),
+            Line::None,
+            Mark::Triangle,
+            1,
+        )];
+        // The fitted lines, from their points to their zero (the onset estimate).
+        for (line, zero, series) in [
+            (
+                &est.amplitude_line,
+                est.onset_from_amplitude_m_s,
+                &mut amp_series,
+            ),
+            (
+                &est.damping_line,
+                est.onset_from_damping_m_s,
+                &mut damp_series,
+            ),
+        ] {
+            if let (Some(l), Some(u0)) = (line, zero) {
+                let [c0, c1] = l.coefficients;
+                let lo = l.speeds_m_s[0].min(u0);
+                let hi = l.speeds_m_s[1].max(u0);
+                let name = format!("straight-line fit, zero at {u0:.3} m/s");
+                series.push(Series::new(
+                    name,
+                    vec![(lo, c0 + c1 * lo), (hi, c0 + c1 * hi)],
+                    Line::Dashed,
+                    Mark::None,
+                    2,
+                ));
+            }
+        }
+        // The combined onset: a vertical marker in both panels.
+        if let Some(u) = est.onset_speed_m_s {
+            for series in [&mut amp_series, &mut damp_series] {
+                let (lo, hi) = series
+                    .iter()
+                    .flat_map(|s| s.xy.iter().map(|p| p.1))
+                    .fold((0.0f64, f64::NEG_INFINITY), |(a, b), y| {
+                        (a.min(y), b.max(y))
+                    });
+                if hi.is_finite() {
+                    series.push(Series::new(
+                        format!("onset {u:.3} m/s"),
+                        vec![(u, lo), (u, hi)],
+                        Line::Dotted,
+                        Mark::None,
+                        0,
+                    ));
+                }
+            }
+        }
         save(
             &dir.join("onset"),
             &[
@@ -485,19 +540,13 @@ fn onset_cmd(a: MeasuredArgs) -> Result<()> {
                     title: "LCO amplitude".into(),
                     xlabel: "airspeed U (m/s)".into(),
                     ylabel: "(pitch pp)^2 (deg^2)".into(),
-                    series: vec![Series::new("measured", amp, Line::None, Mark::Circle, 0)],
+                    series: amp_series,
                 },
                 Panel {
                     title: "Subcritical damping".into(),
                     xlabel: "airspeed U (m/s)".into(),
                     ylabel: "damping ratio".into(),
-                    series: vec![Series::new(
-                        "measured",
-                        est.damping_points.clone(),
-                        Line::None,
-                        Mark::Triangle,
-                        1,
-                    )],
+                    series: damp_series,
                 },
             ],
             2,

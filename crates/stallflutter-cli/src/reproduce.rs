@@ -558,6 +558,21 @@ pub fn write_reproduction(out: &Path, rep: &Reproduction, source: &str) -> Resul
         figs.insert(k, ("fig14_loops_12ms", "Fig. 14 — 12 m/s, presets 12.5, 17.5, 19.5 deg. The paper: stronger pitch-down moment and larger lift hysteresis as the preset increases."));
         figs.insert(k, ("fig13_loops_15p5ms", "Fig. 13 — 15.5 m/s, presets 0 and 11.5 deg: lift and moment loops, phase portraits. The paper: 0 deg looks linear; 11.5 deg shows hysteretic lift and a distinct pitch-down moment."));
     }
+    // V-g / V-f diagram next to Fig. 16 (not a figure of the paper).
+    if let Some(vg) = &rep.vg {
+        crate::vg_cmd::write_vg_csv(&out.join("vg_0deg.csv"), vg)?;
+        write_json(&out.join("vg_0deg.json"), vg)?;
+        save(
+            &out.join("vg_0deg"),
+            &crate::vg_cmd::vg_panels(vg, " (bl)"),
+            1,
+        )?;
+        let k = figs
+            .iter()
+            .position(|f| f.0 == "fig16_onset_vs_preset")
+            .map_or(figs.len(), |k| k + 1);
+        figs.insert(k, ("vg_0deg", "V-g / V-f diagram at zero preset (not a figure of the paper) — the frequency and damping ratio of each oscillatory mode of the linearised system vs airspeed, the modes tracked by eigenvector continuity (modal assurance criterion), real aerodynamic-lag eigenvalues left out (they are in vg_0deg.json). The damping ratio of the lightly damped mode crosses zero at the linear flutter speed Uc0 of Fig. 16 (the dashed marker is that search's result); the other mode stays heavily damped (ζ ≈ 0.8–0.9) and stiffens with airspeed."));
+    }
     write_json(&out.join("summary.json"), s)?;
     write_text(&out.join("checks.md"), &checks_markdown(s))?;
     write_report(out, s, source, &figs)

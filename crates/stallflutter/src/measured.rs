@@ -364,6 +364,43 @@ pub struct OnsetEstimate {
     pub damping_points: Vec<(f64, f64)>,
     /// Pitch peak-to-peak of each LCO record used `(U, pp deg)`.
     pub amplitude_points: Vec<(f64, f64)>,
+    /// The straight line fitted to pp² (deg²) vs U: `[intercept, slope]`, and the airspeeds
+    /// (m/s) of the points it was fitted to (`[first, last]`).
+    pub amplitude_line: Option<FitLine>,
+    /// The straight line fitted to the damping ratio vs U: `[intercept, slope]`, and the
+    /// airspeeds of its points.
+    pub damping_line: Option<FitLine>,
+}
+
+/// A least-squares line `y = a + b U` over the points between two airspeeds.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct FitLine {
+    /// `[a, b]`: intercept and slope (per m/s).
+    pub coefficients: [f64; 2],
+    /// Lowest and highest airspeed of the fitted points (m/s).
+    pub speeds_m_s: [f64; 2],
+}
+
+/// The least-squares line through `pts` (at least two distinct abscissae).
+pub fn line_fit(pts: &[(f64, f64)]) -> Option<FitLine> {
+    let n = pts.len();
+    if n < 2 {
+        return None;
+    }
+    let nf = n as f64;
+    let mx = pts.iter().map(|p| p.0).sum::<f64>() / nf;
+    let my = pts.iter().map(|p| p.1).sum::<f64>() / nf;
+    let sxx: f64 = pts.iter().map(|p| (p.0 - mx).powi(2)).sum();
+    if sxx <= 0.0 {
+        return None;
+    }
+    let b = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum::<f64>() / sxx;
+    let lo = pts.iter().map(|p| p.0).fold(f64::INFINITY, f64::min);
+    let hi = pts.iter().map(|p| p.0).fold(f64::NEG_INFINITY, f64::max);
+    Some(FitLine {
+        coefficients: [my - b * mx, b],
+        speeds_m_s: [lo, hi],
+    })
 }
 
 /// Zero crossing `x0 = -a/b` of a least-squares line `y = a + b x` with its one-sigma
@@ -501,6 +538,8 @@ pub fn onset(
         damping_uncertainty_m_s: fd.map(|x| x.1),
         damping_points: damp,
         amplitude_points: amp,
+        amplitude_line: line_fit(&a_fit),
+        damping_line: line_fit(&d_fit),
     }
 }
 

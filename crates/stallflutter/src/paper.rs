@@ -428,6 +428,9 @@ pub struct Reproduction {
     pub stall_events: Vec<StallEventRow>,
     /// Spectra, loops and histories, if [`Settings::figure_data`].
     pub figures: Option<FigureData>,
+    /// V-g / V-f diagram at zero preset, `bl`, 0.5 m/s to [`Settings::speed_max_m_s`] every
+    /// 0.25 m/s ([`crate::vg`]; a few tens of ms), if [`Settings::figure_data`].
+    pub vg: Option<crate::vg::VgRecord>,
 }
 
 fn sel(rows: &[SweepPoint], preset: f64, branch: BranchKind) -> Vec<&SweepPoint> {
@@ -549,6 +552,12 @@ pub fn reproduce(
     } else {
         None
     };
+    let vg = if settings.figure_data {
+        let speeds = speed_range(0.5, settings.speed_max_m_s, 0.25);
+        Some(model_bl.stability_sweep(&speeds, 0.0)?)
+    } else {
+        None
+    };
 
     let paper_checks = checks(&Measured {
         uc0,
@@ -579,6 +588,7 @@ pub fn reproduce(
         bifurcation_bl_attached: rows_att,
         stall_events,
         figures,
+        vg,
     })
 }
 

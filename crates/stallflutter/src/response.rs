@@ -4,17 +4,21 @@
 //! The summary is computed over the last `settle_fraction` of the run. Cycles are delimited by
 //! upward crossings of the window mean of the pitch signal (with a hysteresis band of 10 % of
 //! the half range, so small super-harmonic wiggles do not count as cycles). The envelope growth
-//! rate `sigma` (1/s) is the least-squares slope of `ln(peak-to-peak)` over the cycles. Classes:
+//! rate `sigma` (1/s) is the least-squares slope of `ln(peak-to-peak)` over the cycles. The
+//! class describes the end of the run: growth, decay and repetition are judged on the cycles
+//! of the last half of the window (the exact rule, with its thresholds [`MIN_CYCLES`],
+//! [`ENVELOPE_TOL`], [`REPEAT_TOL`] and [`DECAY_SLOWDOWN`], is written out in docs/model.md,
+//! "The summary"):
 //!
 //! * `diverging` – the run stopped on a non-finite state or a displacement limit;
-//! * `decaying` – at rest (pitch and plunge peak-to-peak below 1e-6 deg / 1e-6 mm), or the
-//!   envelope shrinks by more than 5 % over the window (`sigma * T < -0.05`) and fewer than
-//!   20 % of the cycles are larger than the one before;
-//! * `growing` – the envelope grows by more than 5 % over the window with more than 80 % of
-//!   the cycles larger than the one before (not yet settled; run longer);
+//! * `decaying` – at rest, or the envelope shrinks by more than 5 % over the last half of the
+//!   window at a rate at least half that of the first half;
+//! * `settling` – the envelope shrinks, but ever more slowly (converging to a limit cycle);
+//! * `growing` – the envelope still grows by more than 5 % over the last half of the window;
 //! * `lco` – the envelope is steady and the cycle amplitudes repeat with a period of 1 to 4
 //!   cycles within 3 %;
-//! * `irregular` – steady envelope but no such repetition (or too few cycles to tell).
+//! * `irregular` – steady envelope but no such repetition;
+//! * `too-short` – fewer than 3 cycles in the window: no class, no frequency; run longer.
 //!
 //! # Streaming
 //!
@@ -220,6 +224,12 @@ pub enum ResponseClass {
     Diverging,
     /// Bounded, not periodic within the window.
     Irregular,
+    /// The envelope decreases ever more slowly (converging to a limit cycle, or decaying
+    /// more and more slowly): not yet settled; run longer.
+    Settling,
+    /// Fewer than [`MIN_CYCLES`] cycles in the summary window (and not clearly decaying):
+    /// too short a run to classify; run longer.
+    TooShort,
 }
 
 impl ResponseClass {
@@ -231,6 +241,8 @@ impl ResponseClass {
             ResponseClass::Growing => "growing",
             ResponseClass::Diverging => "diverging",
             ResponseClass::Irregular => "irregular",
+            ResponseClass::Settling => "settling",
+            ResponseClass::TooShort => "too-short",
         }
     }
 }
@@ -718,8 +730,9 @@ impl SummaryBuilder {
             &self.bhi,
             &self.blo,
             &cyc,
-            sigma,
         );
+        // With fewer than MIN_CYCLES cycles the spectrum peak is not a frequency.
+        let frequency = frequency.filter(|_| response != ResponseClass::TooShort);
         Summary {
             response,
             window_s: [a.t_first, a.t_last],
@@ -762,6 +775,40 @@ pub fn summarize(ts: &TimeSeries, settle_fraction: f64, diverged: bool) -> Summa
     b.finish(diverged)
 }
 
+/// Fewest complete cycles in the window for a class other than `decaying`, `diverging` or
+/// `too-short`.
+pub const MIN_CYCLES: usize = 3;
+
+/// Envelope tolerance: a relative change of the cycle amplitude of more than this over the
+/// last half of the window is growth or decay.
+pub const ENVELOPE_TOL: f64 = 0.05;
+
+/// Repetition tolerance of an LCO: cycle amplitudes and periods repeat within this fraction
+/// of their means.
+pub const REPEAT_TOL: f64 = 0.03;
+
+/// A decay whose rate (1/s) in the last half of the window is less than this fraction of
+/// the first half's is `settling` (converging to a limit cycle, or ever more slowly), not
+/// `decaying`.
+pub const DECAY_SLOWDOWN: f64 = 0.5;
+
+/// The response class; the rule (docs/model.md, "The summary") in order:
+///
+/// 1. `diverging` – the run stopped (non-finite state or displacement limit);
+/// 2. `decaying` – at rest: pitch and plunge peak-to-peak below 1e-6 deg / 1e-6 mm;
+/// 3. fewer than [`MIN_CYCLES`] cycles: `decaying` if the second half of the window moves
+///    less than half as much as the first, else `too-short` (run longer);
+/// 4. on the cycles of the last half of the window (at least [`MIN_CYCLES`]: the last ones),
+///    the envelope change `sigma_end * T_end` and the fraction `ups` of cycles larger than the
+///    previous one:
+///    * `growing` if the change is `> ENVELOPE_TOL` and `ups > 0.8` (still growing at the end
+///      of the run);
+///    * if the change is `< -ENVELOPE_TOL` and `ups < 0.2`: `decaying` if the decay rate of
+///      the last half is at least [`DECAY_SLOWDOWN`] of the first half's (an exponential
+///      decay keeps its rate), else `settling`;
+///    * `lco` if the change is within `ENVELOPE_TOL` and the cycle amplitudes and periods of
+///      the last half repeat with a period of 1 to 4 cycles within [`REPEAT_TOL`];
+///    * else `irregular`.
 fn classify(
     diverged: bool,
     pitch_pp: f64,
@@ -769,7 +816,6 @@ fn classify(
     bhi: &[f64],
     blo: &[f64],
     cyc: &[Cycle],
-    sigma: Option<f64>,
 ) -> ResponseClass {
     if diverged {
         return ResponseClass::Diverging;
@@ -778,42 +824,60 @@ fn classify(
         // At rest to within 1e-6 deg / mm: what remains is rounding noise.
         return ResponseClass::Decaying;
     }
-    let (Some(sigma), true) = (sigma, cyc.len() >= 3) else {
-        // Not oscillating: decaying if the second half moves much less than the first.
+    if cyc.len() < MIN_CYCLES {
+        // Too few cycles to tell growth or repetition: decaying if the second half moves much
+        // less than the first.
         let mid = bhi.len() / 2;
         let range = |a: usize, b: usize| {
             let h = bhi[a..b].iter().fold(f64::NEG_INFINITY, |x, &y| x.max(y));
             let l = blo[a..b].iter().fold(f64::INFINITY, |x, &y| x.min(y));
             h - l
         };
-        return if range(mid, bhi.len()) < 0.5 * range(0, mid) {
+        return if mid > 0 && range(mid, bhi.len()) < 0.5 * range(0, mid) {
             ResponseClass::Decaying
         } else {
-            ResponseClass::Irregular
+            ResponseClass::TooShort
         };
-    };
-    let span = cyc[cyc.len() - 1].t_mid - cyc[0].t_mid;
-    let change = sigma * span;
-    // Fraction of cycles whose amplitude exceeds the previous one's: a monotone envelope.
-    let ups = cyc.windows(2).filter(|w| w[1].pp > w[0].pp).count() as f64 / (cyc.len() - 1) as f64;
-    if change < -0.05 && ups < 0.2 {
-        return ResponseClass::Decaying;
     }
-    if change > 0.05 && ups > 0.8 {
+    // The last half of the window (by cycle mid times), at least MIN_CYCLES cycles.
+    let t_mid = 0.5 * (cyc[0].t_mid + cyc[cyc.len() - 1].t_mid);
+    let split = cyc
+        .iter()
+        .position(|c| c.t_mid >= t_mid)
+        .unwrap_or(0)
+        .min(cyc.len() - MIN_CYCLES);
+    let (first, last) = cyc.split_at(split);
+    let Some(sigma_end) = growth_rate(last) else {
+        return ResponseClass::Irregular;
+    };
+    let span = last[last.len() - 1].t_mid - last[0].t_mid;
+    let change = sigma_end * span;
+    // Fraction of cycles whose amplitude exceeds the previous one's: a monotone envelope.
+    let ups =
+        last.windows(2).filter(|w| w[1].pp > w[0].pp).count() as f64 / (last.len() - 1) as f64;
+    if change > ENVELOPE_TOL && ups > 0.8 {
         return ResponseClass::Growing;
     }
-    let mean_pp = cyc.iter().map(|c| c.pp).sum::<f64>() / cyc.len() as f64;
-    let mean_period = cyc.iter().map(|c| c.period).sum::<f64>() / cyc.len() as f64;
-    if change.abs() <= 0.05 {
+    if change < -ENVELOPE_TOL && ups < 0.2 {
+        return match growth_rate(first) {
+            Some(sigma_first) if sigma_first < 0.0 && sigma_end > DECAY_SLOWDOWN * sigma_first => {
+                ResponseClass::Settling
+            }
+            _ => ResponseClass::Decaying,
+        };
+    }
+    if change.abs() <= ENVELOPE_TOL {
+        let mean_pp = last.iter().map(|c| c.pp).sum::<f64>() / last.len() as f64;
+        let mean_period = last.iter().map(|c| c.period).sum::<f64>() / last.len() as f64;
         for m in 1..=4 {
-            if cyc.len() > 2 * m {
-                let worst = (0..cyc.len() - m)
-                    .map(|k| (cyc[k].pp - cyc[k + m].pp).abs())
+            if last.len() > 2 * m {
+                let worst = (0..last.len() - m)
+                    .map(|k| (last[k].pp - last[k + m].pp).abs())
                     .fold(0.0, f64::max);
-                let period_worst = (0..cyc.len() - m)
-                    .map(|k| (cyc[k].period - cyc[k + m].period).abs())
+                let period_worst = (0..last.len() - m)
+                    .map(|k| (last[k].period - last[k + m].period).abs())
                     .fold(0.0, f64::max);
-                if worst < 0.03 * mean_pp && period_worst < 0.03 * mean_period {
+                if worst < REPEAT_TOL * mean_pp && period_worst < REPEAT_TOL * mean_period {
                     return ResponseClass::Lco;
                 }
             }
@@ -912,5 +976,42 @@ mod tests {
             summarize(&irr, 0.5, false).response,
             ResponseClass::Irregular
         );
+    }
+
+    /// The cases of issue 14, on synthetic envelopes with the engine's 3.38 Hz: a growth that
+    /// has levelled off within the window is `lco`, not `growing`; a decay toward a finite
+    /// amplitude is `settling`, not `decaying`; an exponential decay stays `decaying`; a run of
+    /// under three cycles in the window is `too-short`, without a frequency.
+    #[test]
+    fn the_class_describes_the_end_of_the_window() {
+        let w = 2.0 * std::f64::consts::PI * 3.38;
+        // Levelled off: the envelope grows until ~12 s, then is flat to 1e-4 (window 10-20 s).
+        let lev = series(
+            |t| 12.0 * (1.0 - 0.9 * (-t / 2.5).exp()) * (w * t).sin(),
+            1e-3,
+            20_001,
+        );
+        assert_eq!(summarize(&lev, 0.5, false).response, ResponseClass::Lco);
+        // Still growing by 30 % over the last half of the window.
+        let gr = series(|t| (0.05 * t).exp() * (w * t).sin(), 1e-3, 20_001);
+        assert_eq!(summarize(&gr, 0.5, false).response, ResponseClass::Growing);
+        // Decaying toward a 6-deg limit cycle (9.8 deg at the start of the window, 6.5 at
+        // its end; the log-decay rate halves from the first half to the second).
+        let st = series(
+            |t| (6.0 + 28.0 * (-t / 5.0).exp()) * (w * t).sin(),
+            1e-3,
+            20_001,
+        );
+        assert_eq!(summarize(&st, 0.5, false).response, ResponseClass::Settling);
+        // Exponential decay to rest at the same initial rate.
+        let dc = series(|t| 13.0 * (-t / 10.0).exp() * (w * t).sin(), 1e-3, 20_001);
+        assert_eq!(summarize(&dc, 0.5, false).response, ResponseClass::Decaying);
+        // 0.5 s: the window (0.25 s) holds under one cycle.
+        let short = series(|t| (w * t).sin(), 1e-3, 501);
+        let s = summarize(&short, 0.5, false);
+        assert_eq!(s.response, ResponseClass::TooShort);
+        assert!(s.cycles < MIN_CYCLES);
+        assert_eq!(s.frequency_hz, None);
+        assert_eq!(ResponseClass::TooShort.as_str(), "too-short");
     }
 }
