@@ -2,7 +2,7 @@
 # Regenerate the tool-made parts of docs/ from the current engine (run after any change to the
 # physics or the integrator, then review `git diff docs/`):
 #
-#   docs/figures/fig*.png                     <- stallflutter reproduce (embedded case)
+#   docs/figures/fig*.png, vg_0deg.png        <- stallflutter reproduce (embedded case)
 #   docs/validation.md, paper-checks table    <- its checks.md      (between <!-- checks:begin/end -->)
 #   docs/validation.md, readings-study table  <- stallflutter reproduce --readings, readings.md
 #                                                (between <!-- readings:begin/end -->)
@@ -36,7 +36,7 @@ splice() {
 
 echo "== stallflutter reproduce"
 "$bin" reproduce --out "$out/reproduce"
-for f in docs/figures/fig*.png; do
+for f in docs/figures/fig*.png docs/figures/vg_0deg.png; do
     cp "$out/reproduce/$(basename "$f")" "$f"
 done
 splice docs/validation.md checks "$out/reproduce/checks.md"

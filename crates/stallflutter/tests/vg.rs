@@ -32,7 +32,7 @@ fn two_full_modes(rec: &VgRecord) -> (&TrackedMode, &TrackedMode) {
 
 /// The semichord reading (A1) of the paper's case has a true frequency crossing just below
 /// its flutter speed: the heavily damped mode (zeta ~ 0.87) rises through the flutter mode's
-/// frequency at about 12.6 m/s. Sorting by frequency would swap the two there (the damping of
+/// frequency near 12.4 m/s. Sorting by frequency would swap the two there (the damping of
 /// "the lower mode" would jump by ~0.8); tracking by eigenvector continuity does not.
 #[test]
 fn tracking_follows_a_frequency_crossing_near_coalescence() {
