@@ -48,6 +48,12 @@ fn benches(c: &mut Criterion) {
                 .expect("simulate")
         })
     });
+    // V-g diagram of the report: 79 airspeeds (equilibrium, Jacobian, eigenpairs, tracking)
+    // plus the flutter search.
+    let vg_speeds = stallflutter::sweep::speed_range(0.5, 20.0, 0.25);
+    c.bench_function("vg_sweep_79_speeds_preset0_bl", |b| {
+        b.iter(|| black_box(model.stability_sweep(&vg_speeds, 0.0).unwrap()))
+    });
     c.bench_function("flutter_search_preset0_bl", |b| {
         b.iter(|| model.flutter(black_box(0.0)).expect("flutter"))
     });
