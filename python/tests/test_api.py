@@ -46,11 +46,14 @@ def test_array_dtypes_and_shapes():
     assert np.all(np.diff(sim.t) > 0)
 
 
-def test_shape_follows_dt_and_duration():
+def test_samples_follow_the_sample_interval_not_the_step():
+    # The series is sampled from the dense output every simulation.sample_dt_s (1 ms in the
+    # paper case), whatever the integration step.
+    assert sf.Case.default().to_dict()["simulation"]["sample_dt_s"] == 0.001
     sim = sf.Case.default().simulate(12.0, duration_s=2.0, dt_s=0.002)
-    assert sim.t.shape == (1001,)
+    assert sim.t.shape == (2001,)
     assert sim.summary["dt_s"] == 0.002 and sim.summary["duration_s"] == 2.0
-    assert sim.t[1] == pytest.approx(0.002, abs=1e-15)
+    assert sim.t[1] == pytest.approx(0.001, abs=1e-15)
 
 
 def test_default_duration_is_the_cases():

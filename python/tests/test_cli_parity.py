@@ -111,7 +111,8 @@ def test_defaults_come_from_the_case_like_the_cli(cli_json, tmp_path):
     cli = cli_json("simulate", str(path), "--speed", "15.5")
     sim = case.simulate(15.5, preset_deg=None, aero=None)
     assert_identical(sim.summary, cli)
-    assert len(sim) == 1001 and sim.summary["duration_s"] == 2.5
+    # Samples every sample_dt_s (1 ms), not every dt_s.
+    assert len(sim) == 2501 and sim.summary["duration_s"] == 2.5
 
     assert_identical(
         case.flutter(preset_deg=None, aero=None), cli_json("flutter", str(path))["results"][0]

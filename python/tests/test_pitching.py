@@ -188,7 +188,7 @@ def test_arrays_dtypes_and_shapes(default_run):
     assert s["cl_max"] == r.cl[:-1].max() and s["cl_min"] == r.cl[:-1].min()
     assert s["cm_min"] == r.cm[:-1].min() and s["cd_max"] == r.cd[:-1].max()
     assert s["cl_max"] == r.summary["cl_max"]
-    assert repr(r).startswith("Pitching(samples=6285, aero='bl'")
+    assert repr(r).startswith(f"Pitching(samples={n}, aero='bl'")
 
 
 def test_documented():

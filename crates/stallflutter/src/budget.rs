@@ -68,21 +68,22 @@ pub fn check_run(opt: &SimOptions) -> Result<()> {
             format!("must be a finite number > 0 s, got {}", opt.sample_dt),
         ));
     }
-    if opt.duration / opt.sample_dt > MAX_STEPS_PER_RUN {
-        return Err(Error::invalid(
-            "sample_dt",
-            format!(
-                "{} s at sample_dt = {} s is more than {MAX_STEPS_PER_RUN:e} samples per run",
-                opt.duration, opt.sample_dt
-            ),
-        ));
-    }
     if opt.duration / opt.dt > MAX_STEPS_PER_RUN {
         return Err(Error::invalid(
             "duration",
             format!(
                 "{} s at dt = {} s is more than {MAX_STEPS_PER_RUN:e} steps per run",
                 opt.duration, opt.dt
+            ),
+        ));
+    }
+    if opt.duration / opt.sample_dt > MAX_STEPS_PER_RUN {
+        return Err(Error::invalid(
+            "duration",
+            format!(
+                "{} s at sample_dt = {} s is more than {MAX_STEPS_PER_RUN:e} samples per run; \
+                 shorten the duration or raise simulation.sample_dt_s",
+                opt.duration, opt.sample_dt
             ),
         ));
     }

@@ -7,8 +7,15 @@ use stallflutter::response::{cycles, dominant_frequency, stall_events, summarize
 use stallflutter::system::N_STRUCT;
 use stallflutter::{Case, Model};
 
+/// The paper's section with the generic readings (`cases/dos-santos-2017-semichord.toml`): a
+/// stalling LCO with dynamic-stall vortices at 15.5 m/s, the workload these tests need (the
+/// embedded case's readings stay below the vortex threshold there).
 fn model() -> Model {
-    Model::new(&Case::dos_santos_2017()).unwrap()
+    let case = Case::from_toml_str(include_str!(
+        "../../../cases/dos-santos-2017-semichord.toml"
+    ))
+    .unwrap();
+    Model::new(&case).unwrap()
 }
 
 fn opts(model: &Model, dt: f64, duration: f64, events: bool) -> SimOptions {
