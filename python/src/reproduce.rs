@@ -159,6 +159,12 @@ pub struct PyReproduction {
     /// `figure_data=False`.
     #[pyo3(get)]
     histories: Py<PyAny>,
+    /// The continuation of every preset (`continuation=True`, the default): a list of dicts
+    /// with `preset_deg` and `record` (as `Case.continuation`: `hopf`, `folds`,
+    /// `other_bifurcations`, `branch`, `onset`) or `failure`; `[]` with `continuation=False`.
+    /// The sentence per preset is also in `summary["continuation_onsets"]`.
+    #[pyo3(get)]
+    continuation: Py<PyAny>,
 }
 
 impl PyReproduction {
@@ -199,6 +205,7 @@ impl PyReproduction {
             spectrum_onset: onset,
             loops,
             histories,
+            continuation: to_py(py, &rep.continuation)?.unbind(),
         })
     }
 }

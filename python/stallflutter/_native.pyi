@@ -234,8 +234,10 @@ class Case:
         the range). `at`: airspeeds the branches land on exactly. Returns a dict with `hopf`
         (`speed_m_s`, `reduced_velocity`, `frequency_hz`, `kind`), `folds` (`speed_m_s`,
         `reduced_velocity`, `pitch_amplitude_deg`), `other_bifurcations` (`kind`,
-        `speed_m_s`) and `branch` (`speed_m_s`, `reduced_velocity`, `period_s`,
-        `pitch_amplitude_deg`, `plunge_amplitude_mm`, `max_floquet_modulus`, `stable`); with
+        `speed_m_s`), `branch` (`segment`, `speed_m_s`, `reduced_velocity`, `period_s`,
+        `pitch_amplitude_deg`, `plunge_amplitude_mm`, `pitch_centre_deg`, `plunge_centre_mm`,
+        `max_floquet_modulus`, `stable`) and `onset` (`kind`, `hopf_speed_m_s`,
+        `lowest_stable_cycle_m_s`, `sentence`); with
         `full=True` the complete result (equilibrium branch, all multipliers, segments).
         Raises `ArgumentError` for bad arguments, `NumericalError` if the equilibrium or a
         Hopf point cannot be found.
@@ -482,6 +484,7 @@ class _ReproductionSummary(TypedDict):
     paper_checks: list[_PaperCheck]
     agreeing: int
     total: int
+    continuation_onsets: list[dict[str, Any]]
 
 @final
 class Reproduction:
@@ -515,6 +518,10 @@ class Reproduction:
     @property
     def histories(self) -> list[dict[str, Any]] | None:
         """The time histories of Fig. 5 (wind-off, 14.2 m/s)."""
+    @property
+    def continuation(self) -> list[dict[str, Any]]:
+        """The continuation of every paper preset: dicts with `preset_deg` and `record` (as
+        `Case.continuation`) or `failure`; `[]` with `continuation=False`."""
 
 def reproduce(case: Case | None = None, **settings: Any) -> Reproduction:
     """Every analysis of dos Santos et al. (2017) on a case, as `stallflutter reproduce [CASE]`.
@@ -522,7 +529,8 @@ def reproduce(case: Case | None = None, **settings: Any) -> Reproduction:
     `case=None` is the embedded case. Settings (all optional): `speed_min_m_s` (8.0),
     `speed_max_m_s` (20.0), `speed_step_m_s` (0.25), `duration_s` (20.0),
     `onset_resolution_m_s` (0.1), `onset_bracket_m_s` ([5.0, 25.0]),
-    `fig16_preset_step_deg` (0.5), `fig16_preset_max_deg` (20.0), `figure_data` (True).
+    `fig16_preset_step_deg` (0.5), `fig16_preset_max_deg` (20.0), `figure_data` (True),
+    `continuation` (True: the LCO branches of every preset and one onset sentence each).
     Raises `ArgumentError` for an unknown setting or a value out of range.
     """
 

@@ -17,8 +17,10 @@ def test_continuation_equals_cli(cli_json):
     cli = cli_json("continue", str(SUBCRITICAL), "--reduced-velocities", "5.9:6.5", "--at", "6.3")
     py = sf.Case.from_toml(SUBCRITICAL).continuation(reduced_velocities=(5.9, 6.5), at=[6.3])
     assert_identical(py, cli)
-    assert sorted(py) == ["branch", "folds", "hopf", "other_bifurcations"]
+    assert sorted(py) == ["branch", "folds", "hopf", "onset", "other_bifurcations"]
     assert [h["kind"] for h in py["hopf"]] == ["subcritical"]
+    assert py["onset"]["kind"] == "subcritical-hopf"
+    assert py["onset"]["hopf_speed_m_s"] == py["hopf"][0]["speed_m_s"]
     assert len(py["folds"]) == 1 and 6.10 < py["folds"][0]["reduced_velocity"] < 6.15
     keys = {
         "speed_m_s",
@@ -26,8 +28,11 @@ def test_continuation_equals_cli(cli_json):
         "period_s",
         "pitch_amplitude_deg",
         "plunge_amplitude_mm",
+        "pitch_centre_deg",
+        "plunge_centre_mm",
         "max_floquet_modulus",
         "stable",
+        "segment",
     }
     assert all(set(p) == keys for p in py["branch"])
     # The unstable branch from the Hopf point, the stable one after the fold.

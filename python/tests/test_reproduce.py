@@ -46,6 +46,16 @@ def test_reproduce_equals_summary_json(default_run, cli_bin, tmp_path):
     assert [c["id"] for c in s["paper_checks"]] == sf.PAPER_CHECK_IDS
     assert s["agreeing"] == sum(c["agrees"] for c in s["paper_checks"])
     assert s["settings"]["speed_step_m_s"] == 1.0 and s["settings"]["duration_s"] == 6.0
+    # Continuation of every preset: one onset sentence each, the branches in `continuation`.
+    presets = [0.0, 11.5, 12.5, 17.5, 19.5]
+    assert [o["preset_deg"] for o in s["continuation_onsets"]] == presets
+    assert all(o["sentence"] and o["kind"] != "failed" for o in s["continuation_onsets"])
+    assert [c["preset_deg"] for c in default_run.continuation] == presets
+    zero = default_run.continuation[0]["record"]
+    first = s["continuation_onsets"][0]
+    assert (zero["onset"]["kind"], zero["onset"]["sentence"]) == (first["kind"], first["sentence"])
+    assert first["kind"] == "supercritical-hopf"
+    assert zero["hopf"][0]["speed_m_s"] == pytest.approx(s["linear_flutter_speed_m_s"], rel=5e-3)
 
 
 def test_case_reproduce_with_another_reading_equals_the_cli_on_its_file(cli_bin, tmp_path):
@@ -91,10 +101,11 @@ def test_reproduction_arrays_equal_the_cli_csv_files(default_run, cli_bin, tmp_p
     assert [h["label"] for h in default_run.histories] == ["wind-off", "14.2 m/s"]
 
 
-def test_figure_data_can_be_left_out():
-    r = sf.reproduce(figure_data=False, **FAST)
+def test_figure_data_and_continuation_can_be_left_out():
+    r = sf.reproduce(figure_data=False, continuation=False, **FAST)
     assert r.spectra is None and r.loops is None and r.histories is None
     assert r.summary["settings"]["figure_data"] is False
+    assert r.continuation == [] and r.summary["continuation_onsets"] == []
 
 
 @pytest.mark.parametrize(

@@ -197,6 +197,10 @@ struct ReproduceArgs {
     /// readings.json into --out.
     #[arg(long)]
     readings: bool,
+    /// Leave out the continuation of the LCO branches (the overlays on Figs. 8, 9, 11-12 and
+    /// the onset sentences of the report).
+    #[arg(long)]
+    no_continuation: bool,
     /// Print summary.json (or, with --readings, readings.json) on stdout.
     #[arg(long)]
     json: bool,
@@ -600,6 +604,7 @@ fn reproduce_cmd(a: ReproduceArgs) -> Result<()> {
     let settings = Settings {
         speed_step_m_s: a.speed_step,
         duration_s: a.duration,
+        continuation: !a.no_continuation,
         ..Settings::default()
     };
     settings.validate()?;

@@ -138,6 +138,136 @@ fn panel(title: impl Into<String>, xlabel: &str, ylabel: &str, series: Vec<Serie
     }
 }
 
+/// Style (palette index) of the continuation overlays: green lines, stable solid and unstable
+/// dashed (the sweep's markers are black, blue and vermilion).
+const CONTINUATION_STYLE: usize = 3;
+
+/// What a continuation overlay draws of each orbit point.
+#[derive(Clone, Copy)]
+enum Overlay {
+    /// `centre ± amplitude` of the pitch (deg): the max/min panels.
+    PitchMaxMin,
+    /// The same for the plunge (mm).
+    PlungeMaxMin,
+    /// `2 amplitude` of the pitch (deg): the peak-to-peak panels.
+    PitchPp,
+    /// The same for the plunge (mm).
+    PlungePp,
+}
+
+/// The continued branches of `rep`'s preset `preset` as line series: one per run of equal
+/// stability within a segment (stable solid, unstable dashed), the first of each kind named.
+fn continuation_series(rep: &Reproduction, preset: f64, what: Overlay) -> Vec<Series> {
+    let Some(rec) = rep
+        .continuation
+        .iter()
+        .find(|c| c.preset_deg == preset)
+        .and_then(|c| c.record.as_ref())
+    else {
+        return Vec::new();
+    };
+    // Runs of (segment, stable) of consecutive points; a run shares its end point with the
+    // next one of the same segment so the line is unbroken.
+    let mut runs: Vec<(bool, Vec<&stallflutter::continuation::BranchRecord>)> = Vec::new();
+    let mut last: Option<(usize, bool)> = None;
+    for p in &rec.branch {
+        match (last, runs.last_mut()) {
+            (Some((seg, st)), Some(run)) if seg == p.segment && st == p.stable => run.1.push(p),
+            (Some((seg, _)), Some(run)) if seg == p.segment => {
+                let prev = run.1[run.1.len() - 1];
+                runs.push((p.stable, vec![prev, p]));
+            }
+            _ => runs.push((p.stable, vec![p])),
+        }
+        last = Some((p.segment, p.stable));
+    }
+    let mut named = [false; 2];
+    let mut out = Vec::new();
+    for (stable, pts) in runs {
+        let name = if named[usize::from(stable)] {
+            String::new()
+        } else {
+            named[usize::from(stable)] = true;
+            if stable {
+                "continuation, stable".to_string()
+            } else {
+                "continuation, unstable".to_string()
+            }
+        };
+        let line = if stable { Line::Solid } else { Line::Dashed };
+        let curve =
+            |f: &dyn Fn(&stallflutter::continuation::BranchRecord) -> f64| -> Vec<(f64, f64)> {
+                pts.iter().map(|p| (p.speed_m_s, f(p))).collect()
+            };
+        let curves: Vec<Vec<(f64, f64)>> = match what {
+            Overlay::PitchMaxMin => vec![
+                curve(&|p| p.pitch_centre_deg + p.pitch_amplitude_deg),
+                curve(&|p| p.pitch_centre_deg - p.pitch_amplitude_deg),
+            ],
+            Overlay::PlungeMaxMin => vec![
+                curve(&|p| p.plunge_centre_mm + p.plunge_amplitude_mm),
+                curve(&|p| p.plunge_centre_mm - p.plunge_amplitude_mm),
+            ],
+            Overlay::PitchPp => vec![curve(&|p| 2.0 * p.pitch_amplitude_deg)],
+            Overlay::PlungePp => vec![curve(&|p| 2.0 * p.plunge_amplitude_mm)],
+        };
+        for (k, xy) in curves.into_iter().enumerate() {
+            let n = if k == 0 { name.clone() } else { String::new() };
+            out.push(Series::new(n, xy, line, Mark::None, CONTINUATION_STYLE));
+        }
+    }
+    out
+}
+
+/// [`bifurcation_panels`] with the continued branches of `preset` drawn over the sweep.
+fn bifurcation_panels_with_continuation(rep: &Reproduction, preset: f64) -> Vec<Panel> {
+    let mut panels = bifurcation_panels(&rep.bifurcation, preset, "");
+    panels[0]
+        .series
+        .extend(continuation_series(rep, preset, Overlay::PitchMaxMin));
+    panels[1]
+        .series
+        .extend(continuation_series(rep, preset, Overlay::PlungeMaxMin));
+    panels
+}
+
+/// `continuation.csv`: every continued orbit point of every preset.
+fn write_continuation_csv(path: &Path, rep: &Reproduction) -> Result<()> {
+    let mut rows = Vec::new();
+    for c in &rep.continuation {
+        for p in c.record.iter().flat_map(|r| r.branch.iter()) {
+            rows.push(vec![
+                format!("{}", c.preset_deg),
+                p.segment.to_string(),
+                num(p.speed_m_s),
+                num(p.period_s),
+                num(p.pitch_amplitude_deg),
+                num(p.plunge_amplitude_mm),
+                num(p.pitch_centre_deg),
+                num(p.plunge_centre_mm),
+                num(p.max_floquet_modulus),
+                p.stable.to_string(),
+            ]);
+        }
+    }
+    write_csv(
+        path,
+        &[
+            "preset_deg",
+            "segment",
+            "speed_m_s",
+            "period_s",
+            "pitch_amplitude_deg",
+            "plunge_amplitude_mm",
+            "pitch_centre_deg",
+            "plunge_centre_mm",
+            "max_floquet_modulus",
+            "stable",
+        ],
+        &rows,
+    )
+}
+
 /// Max/min panels of pitch and plunge for one preset, all branches.
 pub fn bifurcation_panels(rows: &[SweepPoint], preset: f64, label: &str) -> Vec<Panel> {
     let mut pitch = panel(
@@ -278,11 +408,14 @@ pub fn write_reproduction(out: &Path, rep: &Reproduction, source: &str) -> Resul
     let rows_att = &rep.bifurcation_bl_attached;
     write_bifurcation_csv(&out.join("bifurcation.csv"), rows)?;
     write_bifurcation_csv(&out.join("bifurcation_bl_attached.csv"), rows_att)?;
+    if !rep.continuation.is_empty() {
+        write_continuation_csv(&out.join("continuation.csv"), rep)?;
+    }
 
     // Fig. 8: zero preset.
     save(
         &out.join("fig08_bifurcation_0deg"),
-        &bifurcation_panels(rows, 0.0, ""),
+        &bifurcation_panels_with_continuation(rep, 0.0),
         2,
     )?;
     // Fig. 9: 11.5 deg, bl vs bl-attached (fresh branch).
@@ -306,8 +439,13 @@ pub fn write_reproduction(out: &Path, rep: &Reproduction, source: &str) -> Resul
             SweepPoint::plunge_pp_mm,
         ),
     ];
-    for (title, unit, get) in gets {
-        fig9.push(panel(
+    for (k, (title, unit, get)) in gets.into_iter().enumerate() {
+        let overlay = if k == 0 {
+            Overlay::PitchPp
+        } else {
+            Overlay::PlungePp
+        };
+        let mut pn = panel(
             title,
             "airspeed U (m/s)",
             unit,
@@ -324,10 +462,12 @@ pub fn write_reproduction(out: &Path, rep: &Reproduction, source: &str) -> Resul
                     fresh(rows_att, 11.5, get),
                     Line::Dashed,
                     Mark::Triangle,
-                    2,
+                    1,
                 ),
             ],
-        ));
+        );
+        pn.series.extend(continuation_series(rep, 11.5, overlay));
+        fig9.push(pn);
     }
     save(&out.join("fig09_bl_vs_attached_11p5deg"), &fig9, 2)?;
     // Fig. 10: LCO frequency vs airspeed at zero preset.
@@ -390,7 +530,11 @@ pub fn write_reproduction(out: &Path, rep: &Reproduction, source: &str) -> Resul
     save(&out.join("fig12_plunge_all_presets"), &[f12], 1)?;
     for &p in &PAPER_PRESETS[1..] {
         let stem = format!("fig11_12_bifurcation_{}deg", stem_of(p));
-        save(&out.join(stem), &bifurcation_panels(rows, p, ""), 2)?;
+        save(
+            &out.join(stem),
+            &bifurcation_panels_with_continuation(rep, p),
+            2,
+        )?;
     }
 
     // Fig. 16.
@@ -961,6 +1105,18 @@ fn write_report(
         );
     }
     h.push_str("</table>");
+    if !s.continuation_onsets.is_empty() {
+        h.push_str("<h2>The kind of each onset (continuation)</h2><p>Continuation of the periodic branches (<code>stallflutter continue</code>, docs/continuation.md) follows stable and unstable LCOs from each Hopf point or from a settled simulated cycle; the branches are drawn over Figs. 8, 9 and 11–12 (stable solid, unstable dashed). One sentence per preset:</p><ul>");
+        for o in &s.continuation_onsets {
+            let _ = write!(
+                h,
+                "<li><b>{} deg</b>: {}</li>",
+                o.preset_deg,
+                esc(&o.sentence)
+            );
+        }
+        h.push_str("</ul>");
+    }
     for (stem, cap) in figs {
         let _ = write!(
             h,

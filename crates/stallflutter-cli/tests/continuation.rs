@@ -39,8 +39,13 @@ fn json_has_exactly_the_documented_shape() {
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("one JSON object");
     assert_eq!(
         keys(&v),
-        set(&["hopf", "folds", "other_bifurcations", "branch"])
+        set(&["hopf", "folds", "other_bifurcations", "branch", "onset"])
     );
+    assert_eq!(
+        keys(&v["onset"]),
+        set(&["kind", "hopf_speed_m_s", "lowest_stable_cycle_m_s", "sentence"])
+    );
+    assert_eq!(v["onset"]["kind"], "subcritical-hopf");
     let h = &v["hopf"][0];
     assert_eq!(
         keys(h),
@@ -63,11 +68,14 @@ fn json_has_exactly_the_documented_shape() {
         assert_eq!(
             keys(p),
             set(&[
+                "segment",
                 "speed_m_s",
                 "reduced_velocity",
                 "period_s",
                 "pitch_amplitude_deg",
                 "plunge_amplitude_mm",
+                "pitch_centre_deg",
+                "plunge_centre_mm",
                 "max_floquet_modulus",
                 "stable"
             ])

@@ -13,6 +13,9 @@
 //! * with [`Settings::figure_data`]: Welch spectra at zero preset (Figs. 6–7), load loops and
 //!   phase portraits (Figs. 13–14) and time histories (Fig. 5);
 //! * the stall-event incidences of the `fresh` branch (Fig. 15);
+//! * with [`Settings::continuation`]: the continuation of the periodic branches of every
+//!   preset (stable and unstable LCOs, Hopf points, folds; [`crate::continuation`]), overlaid
+//!   on Figs. 8, 9 and 11–12, and one sentence per preset on the kind of onset;
 //! * 14 [`PaperCheck`]s: each statement of the paper, what it leads us to expect, what we
 //!   measure, and whether the two agree (criteria in each check's `note`).
 //!
@@ -26,6 +29,7 @@
 
 use crate::case::{AeroKind, Case, PlungeStiffness};
 use crate::case::{Conventions, DampingScaling, PitchSpringReference, PlungeLength};
+use crate::continuation::ContinuationRecord;
 use crate::integrate::{SimOptions, Simulation};
 use crate::response::welch;
 use crate::stability::Flutter;
@@ -76,7 +80,14 @@ pub struct Settings {
     /// Also compute the data of the figures that no check uses: spectra (Figs. 6–7), loops
     /// (Figs. 13–14) and time histories (Fig. 5).
     pub figure_data: bool,
+    /// Also continue the periodic branches of every preset of [`PAPER_PRESETS`] over the
+    /// airspeed range ([`crate::continuation`]): the unstable LCOs a sweep cannot see and the
+    /// kind of each onset. No check uses it (the readings study leaves it out).
+    pub continuation: bool,
 }
+
+/// Largest number of orbit points per preset of the reproduction's continuation.
+pub const CONTINUATION_MAX_POINTS: usize = 150;
 
 impl Default for Settings {
     fn default() -> Self {
@@ -90,6 +101,7 @@ impl Default for Settings {
             fig16_preset_step_deg: 0.5,
             fig16_preset_max_deg: 20.0,
             figure_data: true,
+            continuation: true,
         }
     }
 }
@@ -388,6 +400,62 @@ pub struct FigureData {
     pub histories: Vec<History>,
 }
 
+/// The continuation of one preset's periodic branches ([`Settings::continuation`]).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PresetContinuation {
+    /// Preset (deg).
+    pub preset_deg: f64,
+    /// Hopf points, folds, the branch points (stable and unstable) and the onset; absent if
+    /// the continuation failed numerically.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub record: Option<ContinuationRecord>,
+    /// Why the continuation failed, if it did.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub failure: Option<String>,
+}
+
+/// The kind of onset of one preset by continuation (`summary.json`'s `continuation_onsets`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ContinuationOnset {
+    /// Preset (deg).
+    pub preset_deg: f64,
+    /// [`crate::continuation::Onset::kind`], or `failed`.
+    pub kind: &'static str,
+    /// Airspeed where the equilibrium loses stability (m/s), if in the range.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub hopf_speed_m_s: Option<f64>,
+    /// Lowest airspeed of a stable cycle in the range (m/s), if any.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub lowest_stable_cycle_m_s: Option<f64>,
+    /// One sentence for the report.
+    pub sentence: String,
+}
+
+impl PresetContinuation {
+    /// The onset of this preset for `summary.json`.
+    pub fn onset(&self) -> ContinuationOnset {
+        match (&self.record, &self.failure) {
+            (Some(r), _) => ContinuationOnset {
+                preset_deg: self.preset_deg,
+                kind: r.onset.kind,
+                hopf_speed_m_s: r.onset.hopf_speed_m_s,
+                lowest_stable_cycle_m_s: r.onset.lowest_stable_cycle_m_s,
+                sentence: r.onset.sentence.clone(),
+            },
+            (None, f) => ContinuationOnset {
+                preset_deg: self.preset_deg,
+                kind: "failed",
+                hopf_speed_m_s: None,
+                lowest_stable_cycle_m_s: None,
+                sentence: format!(
+                    "The continuation failed: {}",
+                    f.as_deref().unwrap_or("no result")
+                ),
+            },
+        }
+    }
+}
+
 /// What `summary.json` holds: the case, the settings, the onsets, Fig. 16 and the checks.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ReproductionSummary {
@@ -412,6 +480,9 @@ pub struct ReproductionSummary {
     pub agreeing: usize,
     /// How many checks there are.
     pub total: usize,
+    /// The kind of onset of every preset by continuation (empty without
+    /// [`Settings::continuation`]).
+    pub continuation_onsets: Vec<ContinuationOnset>,
 }
 
 /// The reproduction of the paper on one case ([`reproduce`]).
@@ -428,6 +499,8 @@ pub struct Reproduction {
     pub stall_events: Vec<StallEventRow>,
     /// Spectra, loops and histories, if [`Settings::figure_data`].
     pub figures: Option<FigureData>,
+    /// The continuation of every preset of [`PAPER_PRESETS`], if [`Settings::continuation`].
+    pub continuation: Vec<PresetContinuation>,
 }
 
 fn sel(rows: &[SweepPoint], preset: f64, branch: BranchKind) -> Vec<&SweepPoint> {
@@ -549,6 +622,12 @@ pub fn reproduce(
     } else {
         None
     };
+    let continuation = if settings.continuation {
+        continue_presets(&model_bl, settings, progress)?
+    } else {
+        Vec::new()
+    };
+    let continuation_onsets = continuation.iter().map(|c| c.onset()).collect();
 
     let paper_checks = checks(&Measured {
         uc0,
@@ -574,12 +653,53 @@ pub fn reproduce(
             paper_checks,
             agreeing,
             total,
+            continuation_onsets,
         },
         bifurcation: rows,
         bifurcation_bl_attached: rows_att,
         stall_events,
         figures,
+        continuation,
     })
+}
+
+/// The continuation of every preset of [`PAPER_PRESETS`] over the settings' airspeed range
+/// (in parallel, one task per preset; at most [`CONTINUATION_MAX_POINTS`] points each). A
+/// numerical failure is reported in the preset's row, an invalid input as an error.
+fn continue_presets(
+    model: &Model,
+    settings: &Settings,
+    progress: &dyn Progress,
+) -> Result<Vec<PresetContinuation>> {
+    progress.stage(
+        "continuation of the LCO branches",
+        PAPER_PRESETS.len() as u64,
+    );
+    PAPER_PRESETS
+        .par_iter()
+        .map(|&p| {
+            let mut opt =
+                model.continuation_options(settings.speed_min_m_s, settings.speed_max_m_s);
+            opt.preset_deg = p;
+            opt.max_points = CONTINUATION_MAX_POINTS;
+            opt.settle_duration_s = settings.duration_s;
+            let row = match model.continuation(&opt) {
+                Ok(c) => PresetContinuation {
+                    preset_deg: p,
+                    record: Some(c.record()),
+                    failure: None,
+                },
+                Err(e) if !e.is_user_error() => PresetContinuation {
+                    preset_deg: p,
+                    record: None,
+                    failure: Some(e.to_string()),
+                },
+                Err(e) => return Err(e),
+            };
+            progress.tick();
+            Ok(row)
+        })
+        .collect()
 }
 
 /// Fig. 16: the eigenvalue flutter speed (a numerical failure of the search is reported in the
@@ -1217,6 +1337,7 @@ pub fn readings(
 ) -> Result<ReadingsStudy> {
     let settings = Settings {
         figure_data: false,
+        continuation: false,
         ..*settings
     };
     settings.validate()?;

@@ -92,6 +92,50 @@ fn every_paper_check_of_the_paper_case_agrees_as_when_its_readings_were_chosen()
         )
     );
     assert_eq!(s.total, 14);
+
+    // Continuation (issue 11): every preset gets an onset sentence; at 0° the Hopf point is
+    // the eigenvalue flutter speed (0.5 %) and supercritical, and the stable branch at
+    // 15.5 m/s has the amplitude of the sweep's settled simulation (1 %); at 11.5° the onset is
+    // a subcritical Hopf point with a fold of cycles below it (the jump of Fig. 11).
+    assert_eq!(s.continuation_onsets.len(), 5);
+    for o in &s.continuation_onsets {
+        assert_ne!(o.kind, "failed", "{}: {}", o.preset_deg, o.sentence);
+        assert!(o.sentence.ends_with('.'), "{}", o.sentence);
+    }
+    let zero = &s.continuation_onsets[0];
+    assert_eq!(zero.kind, "supercritical-hopf");
+    let uh = zero.hopf_speed_m_s.unwrap();
+    assert!((uh / u - 1.0).abs() < 5e-3, "Hopf {uh} vs flutter {u}");
+    let rec = rep.continuation[0].record.as_ref().unwrap();
+    let at = |v: f64| {
+        rec.branch
+            .windows(2)
+            .find(|w| {
+                w[0].segment == w[1].segment && (w[0].speed_m_s - v) * (w[1].speed_m_s - v) <= 0.0
+            })
+            .map(|w| {
+                let f = (v - w[0].speed_m_s) / (w[1].speed_m_s - w[0].speed_m_s);
+                assert!(w[0].stable && w[1].stable);
+                2.0 * (w[0].pitch_amplitude_deg
+                    + f * (w[1].pitch_amplitude_deg - w[0].pitch_amplitude_deg))
+            })
+            .unwrap()
+    };
+    let swept = rep
+        .bifurcation
+        .iter()
+        .find(|q| q.preset_deg == 0.0 && (q.speed_m_s - 15.5).abs() < 1e-9)
+        .unwrap()
+        .pitch_pp_deg();
+    let cont = at(15.5);
+    assert!(
+        (cont / swept - 1.0).abs() < 0.01,
+        "pitch pp at 15.5 m/s: continuation {cont}, sweep {swept}"
+    );
+    let sub = &s.continuation_onsets[1];
+    assert_eq!(sub.kind, "subcritical-hopf", "{}", sub.sentence);
+    let fold = rep.continuation[1].record.as_ref().unwrap().folds[0].speed_m_s;
+    assert!(fold < sub.hopf_speed_m_s.unwrap());
 }
 
 #[test]

@@ -80,6 +80,7 @@ impl<'m> Run<'m> {
             pitch_amplitude_deg: (0.5 * (tr.pitch[1] - tr.pitch[0])).to_degrees(),
             plunge_amplitude_mm: 0.5 * (tr.plunge[1] - tr.plunge[0]) * l_mm,
             pitch_centre_deg: (0.5 * (tr.pitch[1] + tr.pitch[0])).to_degrees(),
+            plunge_centre_mm: 0.5 * (tr.plunge[1] + tr.plunge[0]) * l_mm,
             max_floquet_modulus: maxm,
             stable: maxm < 1.0,
             multipliers: p.mults.iter().map(|m| [m.re, m.im]).collect(),

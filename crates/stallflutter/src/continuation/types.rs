@@ -120,6 +120,8 @@ pub struct OrbitPoint {
     pub plunge_amplitude_mm: f64,
     /// Centre of the pitch range, `(max + min)/2` (deg).
     pub pitch_centre_deg: f64,
+    /// Centre of the plunge range, `(max + min)/2` (mm).
+    pub plunge_centre_mm: f64,
     /// Largest modulus of the non-trivial Floquet multipliers.
     pub max_floquet_modulus: f64,
     /// All non-trivial multipliers inside the unit circle.
@@ -305,6 +307,8 @@ pub struct OtherRecord {
 /// One branch point of [`ContinuationRecord`].
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct BranchRecord {
+    /// Index of the segment (branch) the point belongs to, in [`Continuation::segments`].
+    pub segment: usize,
     /// Airspeed (m/s).
     pub speed_m_s: f64,
     /// Reduced velocity `U / (b w_t)`.
@@ -315,6 +319,11 @@ pub struct BranchRecord {
     pub pitch_amplitude_deg: f64,
     /// Half the peak-to-peak plunge (mm).
     pub plunge_amplitude_mm: f64,
+    /// Centre of the pitch range, `(max + min)/2` (deg): the cycle spans
+    /// `pitch_centre_deg ± pitch_amplitude_deg`.
+    pub pitch_centre_deg: f64,
+    /// Centre of the plunge range, `(max + min)/2` (mm).
+    pub plunge_centre_mm: f64,
     /// Largest modulus of the non-trivial Floquet multipliers.
     pub max_floquet_modulus: f64,
     /// All non-trivial multipliers inside the unit circle.
@@ -334,6 +343,8 @@ pub struct ContinuationRecord {
     pub other_bifurcations: Vec<OtherRecord>,
     /// Orbit points.
     pub branch: Vec<BranchRecord>,
+    /// The kind of onset, with one sentence for a report ([`Continuation::onset`]).
+    pub onset: crate::continuation::Onset,
 }
 
 /// Column names of `branch.csv` (`stallflutter continue --out`).
@@ -390,17 +401,22 @@ impl Continuation {
             branch: self
                 .segments
                 .iter()
-                .flat_map(|s| s.points.iter())
-                .map(|p| BranchRecord {
+                .enumerate()
+                .flat_map(|(k, s)| s.points.iter().map(move |p| (k, p)))
+                .map(|(segment, p)| BranchRecord {
+                    segment,
                     speed_m_s: p.speed_m_s,
                     reduced_velocity: p.reduced_velocity,
                     period_s: p.period_s,
                     pitch_amplitude_deg: p.pitch_amplitude_deg,
                     plunge_amplitude_mm: p.plunge_amplitude_mm,
+                    pitch_centre_deg: p.pitch_centre_deg,
+                    plunge_centre_mm: p.plunge_centre_mm,
                     max_floquet_modulus: p.max_floquet_modulus,
                     stable: p.stable,
                 })
                 .collect(),
+            onset: self.onset(),
         }
     }
 
