@@ -43,7 +43,12 @@ fn json_has_exactly_the_documented_shape() {
     );
     assert_eq!(
         keys(&v["onset"]),
-        set(&["kind", "hopf_speed_m_s", "lowest_stable_cycle_m_s", "sentence"])
+        set(&[
+            "kind",
+            "hopf_speed_m_s",
+            "lowest_stable_cycle_m_s",
+            "sentence"
+        ])
     );
     assert_eq!(v["onset"]["kind"], "subcritical-hopf");
     let h = &v["hopf"][0];

@@ -1,8 +1,10 @@
 //! Step-size convergence and scheme comparison (docs/model.md, §5 "Time integration").
 //!
-//! `cargo run --release -p stallflutter --example convergence [quick]`
+//! `cargo run --release -p stallflutter --example convergence [quick] [CASE.toml]`
 //!
-//! For the four cases of the study (15.5 m/s 0°, 17 m/s 0°, 15.5 m/s 11.5°, 12 m/s 17.5°):
+//! On the embedded paper case (or `CASE.toml`), for the four cases of the study (15.5 m/s 0°,
+//! 19 m/s 0°, 17.5 m/s 11.5°, 12 m/s 17.5°: LCOs of the paper case's readings, attached at 0°,
+//! through the vortex phase at 11.5° and 17.5°):
 //! the LCO pitch peak-to-peak against the step, with and without event location, its change
 //! when the step is halved, the error against a reference run (ETDRK4 with events at
 //! 1/16 ms) and the observed order `log2(e(2 dt) / e(dt))`.
@@ -12,8 +14,16 @@ use std::time::Instant;
 
 fn main() -> Result<(), stallflutter::Error> {
     let quick = std::env::args().any(|a| a == "quick");
-    let model = Model::new(&Case::dos_santos_2017())?;
-    let cases: &[(f64, f64)] = &[(15.5, 0.0), (17.0, 0.0), (15.5, 11.5), (12.0, 17.5)];
+    let case = match std::env::args().skip(1).find(|a| a != "quick") {
+        Some(path) => {
+            let text = std::fs::read_to_string(&path)
+                .map_err(|e| stallflutter::Error::invalid("CASE", format!("{path}: {e}")))?;
+            Case::from_toml_str(&text)?
+        }
+        None => Case::dos_santos_2017(),
+    };
+    let model = Model::new(&case)?;
+    let cases: &[(f64, f64)] = &[(15.5, 0.0), (19.0, 0.0), (17.5, 11.5), (12.0, 17.5)];
     let dts: &[f64] = &[16e-3, 8e-3, 4e-3, 2e-3, 1e-3, 5e-4, 2.5e-4];
     let run = |u: f64, p: f64, dt: f64, events: bool| {
         let mut o = model.sim_options();
