@@ -8,6 +8,8 @@
 //!   branches, the bulk of the reproduction);
 //! * the pitching driver: one cycle, a converged run and 20 s of prescribed pitching at
 //!   k = 0.1 (target <= 10 ms);
+//! * one whole reproduction at its defaults, with and without the continuation of the five
+//!   presets (target <= 4 s on 2 cores);
 //! * the right-hand side and the Jacobian they are built from.
 //!
 //! `cargo bench -p stallflutter --bench engine`
@@ -115,6 +117,27 @@ fn benches(c: &mut Criterion) {
     };
     group.bench_function("reproduce_sweep_735_runs", |b| {
         b.iter(|| sweep(&model, black_box(&paper), &|| {}).expect("sweep"))
+    });
+    // The whole reproduction at its defaults, as `stallflutter reproduce` minus the figures:
+    // sweeps, Fig. 16, figure data, continuation of the five presets.
+    let settings = stallflutter::paper::Settings::default();
+    group.bench_function("reproduce_default", |b| {
+        b.iter(|| {
+            model
+                .reproduce(black_box(&settings), &stallflutter::paper::NoProgress)
+                .expect("reproduce")
+        })
+    });
+    let no_continuation = stallflutter::paper::Settings {
+        continuation: false,
+        ..settings
+    };
+    group.bench_function("reproduce_without_continuation", |b| {
+        b.iter(|| {
+            model
+                .reproduce(black_box(&no_continuation), &stallflutter::paper::NoProgress)
+                .expect("reproduce")
+        })
     });
     group.finish();
 

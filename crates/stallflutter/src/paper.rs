@@ -89,6 +89,10 @@ pub struct Settings {
 /// Largest number of orbit points per preset of the reproduction's continuation.
 pub const CONTINUATION_MAX_POINTS: usize = 150;
 
+/// Largest number of one-period flow maps per preset of the reproduction's continuation (its
+/// work limit: about 80 per point; the paper presets need 300–4200).
+pub const CONTINUATION_MAX_FLOW_MAPS: usize = 12_000;
+
 impl Default for Settings {
     fn default() -> Self {
         Self {
@@ -664,7 +668,8 @@ pub fn reproduce(
 }
 
 /// The continuation of every preset of [`PAPER_PRESETS`] over the settings' airspeed range
-/// (in parallel, one task per preset; at most [`CONTINUATION_MAX_POINTS`] points each). A
+/// (in parallel, one task per preset; at most [`CONTINUATION_MAX_POINTS`] points and
+/// [`CONTINUATION_MAX_FLOW_MAPS`] flow maps each). A
 /// numerical failure is reported in the preset's row, an invalid input as an error.
 fn continue_presets(
     model: &Model,
@@ -682,6 +687,7 @@ fn continue_presets(
                 model.continuation_options(settings.speed_min_m_s, settings.speed_max_m_s);
             opt.preset_deg = p;
             opt.max_points = CONTINUATION_MAX_POINTS;
+            opt.max_flow_maps = CONTINUATION_MAX_FLOW_MAPS;
             opt.settle_duration_s = settings.duration_s;
             let row = match model.continuation(&opt) {
                 Ok(c) => PresetContinuation {
