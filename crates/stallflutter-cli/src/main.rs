@@ -45,7 +45,8 @@ enum Command {
     Flutter(FlutterArgs),
     /// Time simulation from an initial disturbance; summary of the settled response.
     Simulate(SimulateArgs),
-    /// Static equilibrium and eigenvalues (modal frequencies, damping ratios) at one airspeed.
+    /// Static equilibrium and eigenvalues (modal frequencies, damping ratios) at one airspeed;
+    /// with --speeds A:B:STEP, the V-g / V-f diagram (modes tracked over airspeed).
     Stability(StabilityArgs),
     /// Bifurcation diagram: settled response vs airspeed for each preset (up, down, fresh branches).
     Sweep(SweepArgs),
