@@ -218,6 +218,14 @@ impl Model {
             }
             Start::Hopf => {}
         }
+        // A located bifurcation or a landing point beyond the range (a step that overshoots
+        // the end before the branch stops there) is outside what was asked for: drop it.
+        let inside = |u: f64| u >= lo * (1.0 - 1e-9) && u <= hi * (1.0 + 1e-9);
+        for s in &mut run.segments {
+            s.points.retain(|p| inside(p.speed_m_s));
+        }
+        run.folds.retain(|f| inside(f.speed_m_s));
+        run.other.retain(|o| inside(o.speed_m_s));
         let pts: Vec<&OrbitPoint> = run.segments.iter().flat_map(|s| s.points.iter()).collect();
         let stats = ContinuationStats {
             flow_maps: run.flows,

@@ -562,13 +562,14 @@ impl<'m> Run<'m> {
                         } else {
                             self.kink_at(&oa)
                         };
+                        let speed = if tu > 0.0 {
+                            oa.speed_m_s.max(ob.speed_m_s)
+                        } else {
+                            oa.speed_m_s.min(ob.speed_m_s)
+                        };
                         self.folds.push(Fold {
-                            speed_m_s: if tu > 0.0 {
-                                oa.speed_m_s.max(ob.speed_m_s)
-                            } else {
-                                oa.speed_m_s.min(ob.speed_m_s)
-                            },
-                            reduced_velocity: u / bw,
+                            speed_m_s: speed,
+                            reduced_velocity: speed / bw,
                             pitch_amplitude_deg: 0.5
                                 * (oa.pitch_amplitude_deg + ob.pitch_amplitude_deg),
                             plunge_amplitude_mm: 0.5
