@@ -2,7 +2,7 @@
 # Build the CLI and the Python package, then run the Python tests against the CLI.
 #
 # Usable from any directory and on a fresh clone: builds `stallflutter` (release), creates
-# or reuses the virtual environment target/pyvenv, installs pytest, numpy and the package
+# or reuses the virtual environment target/pyvenv, installs pytest, numpy, matplotlib and the package
 # (`pip install ./python`, which builds the extension with maturin), and runs pytest.
 # Exits non-zero if any step or test fails.
 set -euo pipefail
@@ -24,7 +24,7 @@ if [[ ! -x "$venv/bin/python" ]] || ! "$venv/bin/python" -c 'import sys' 2>/dev/
 fi
 vpy="$venv/bin/python"
 export PIP_DISABLE_PIP_VERSION_CHECK=1
-"$vpy" -m pip install --quiet pytest numpy
+"$vpy" -m pip install --quiet pytest numpy matplotlib
 
 echo "== installing the package (pip install ./python)"
 "$vpy" -m pip install --quiet --force-reinstall --no-deps ./python
@@ -33,4 +33,5 @@ echo "== pytest"
 export STALLFLUTTER_BIN="${STALLFLUTTER_BIN:-$root/target/release/stallflutter}"
 # Run from the repository root so the tests import the installed package, never the source
 # folder python/stallflutter (which has no compiled extension).
-"$vpy" -m pytest python/tests -q -p no:cacheprovider
+# -rs lists the reason of any skip; python/tests/conftest.py turns every skip into a failure.
+"$vpy" -m pytest python/tests -q -rs -p no:cacheprovider

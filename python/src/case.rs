@@ -82,8 +82,8 @@ impl PyCase {
             }
             _ => os_error(py, &e, &shown),
         })?;
-        let mut case =
-            Case::from_toml_str(&text).map_err(|e| case_err_prefixed(py, e, Some(&shown)))?;
+        let mut case = Case::from_toml_str(&text)
+            .map_err(|e| toml_err(py, e, &text, Some(&shown)))?;
         // [aero.polar] file is relative to the case file.
         stallflutter::aero::polar_bl::load_polar(&mut case, path.parent())
             .map_err(|e| case_err_prefixed(py, e, Some(&shown)))?;
@@ -93,7 +93,7 @@ impl PyCase {
     /// Parse and validate a case from TOML text (the format of `cases/*.toml`).
     #[staticmethod]
     fn from_toml_str(py: Python<'_>, text: &str) -> PyResult<Self> {
-        let case = Case::from_toml_str(text).map_err(|e| case_err(py, e))?;
+        let case = Case::from_toml_str(text).map_err(|e| toml_err(py, e, text, None))?;
         Ok(Self { inner: case })
     }
 
@@ -530,4 +530,34 @@ impl PyCase {
     fn __deepcopy__(slf: &Bound<'_, Self>, _memo: &Bound<'_, PyAny>) -> Py<Self> {
         slf.clone().unbind()
     }
+}
+
+/// The dotted path of the key a schema error of `text` is about (an unknown or missing key, a
+/// wrong type), found by reading `text` again with path tracking; `None` for a syntax error or
+/// an error at the top level.
+fn schema_path(text: &str) -> Option<String> {
+    let de = toml::Deserializer::new(text);
+    match serde_path_to_error::deserialize::<_, Case>(de) {
+        Ok(_) => None,
+        Err(e) => {
+            let path = e.path().to_string();
+            (!path.is_empty() && path != ".").then_some(path)
+        }
+    }
+}
+
+/// A `CaseError` for a case read from TOML `text`: as [`case_err_prefixed`], and for a schema
+/// error (unknown key, ...) `field` is the dotted path of the key, as for `Case.from_dict`.
+fn toml_err(py: Python<'_>, e: stallflutter::Error, text: &str, prefix: Option<&str>) -> PyErr {
+    let path = match e {
+        stallflutter::Error::Parse(_) => schema_path(text),
+        _ => None,
+    };
+    let err = case_err_prefixed(py, e, prefix);
+    if let Some(p) = path {
+        // Setting an attribute on a new exception cannot fail in practice; without it the
+        // exception is still the right one.
+        let _ = err.value(py).setattr("field", p);
+    }
+    err
 }

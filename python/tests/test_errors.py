@@ -119,8 +119,26 @@ def test_bad_toml_value():
 
 def test_unknown_toml_key():
     text = sf.DOS_SANTOS_2017_TOML.replace("chord_m = 0.25", "chord_m = 0.25\nchrod = 1")
-    with pytest.raises(sf.CaseError, match="chrod"):
+    with pytest.raises(sf.CaseError, match="chrod") as e:
         sf.Case.from_toml_str(text)
+    assert e.value.field == "structure.chrod"
+
+
+def test_unknown_toml_key_in_a_file_and_a_nested_table(tmp_path):
+    text = sf.DOS_SANTOS_2017_TOML.replace("pitch_deg = 1.0", "pitch_deg = 1.0\npich_mm = 2")
+    assert text != sf.DOS_SANTOS_2017_TOML
+    path = tmp_path / "bad.toml"
+    path.write_text(text)
+    with pytest.raises(sf.CaseError, match="pich_mm") as e:
+        sf.Case.from_toml(str(path))
+    assert e.value.field == "simulation.initial.pich_mm"
+    assert str(e.value).startswith(f"{path}: case file: ")
+
+
+def test_toml_syntax_error_has_no_field():
+    with pytest.raises(sf.CaseError) as e:
+        sf.Case.from_toml_str("this is = = not toml")
+    assert e.value.field is None
 
 
 def test_missing_file(tmp_path):

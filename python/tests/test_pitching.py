@@ -21,14 +21,13 @@ MOTION = {"mach": 0.3, "k": 0.1, "mean_deg": 10.0, "amplitude_deg": 5.0}
 
 @pytest.fixture(scope="module")
 def frames(repo_root: Path) -> Path:
-    """The measured frames of NASA TM-84245 in `shared/data/mcalister1982/`, next to the
-    repository root."""
-    folder = repo_root.parent / "shared" / "data" / "mcalister1982"
-    if not (folder / "frame_10208.csv").is_file():
-        pytest.skip(
-            f"measured frames not available: {folder}/frame_10208.csv is missing (the "
-            "NASA TM-84245 data live in shared/data/mcalister1982/ next to the repository)"
-        )
+    """The measured frames of NASA TM-84245, vendored in `data/mcalister1982/` of the
+    repository (`data/README.md`). A missing file fails the tests that use it."""
+    folder = repo_root / "data" / "mcalister1982"
+    assert (folder / "frame_10208.csv").is_file(), (
+        f"measured frames missing: {folder}/frame_10208.csv (vendored in the repository, "
+        "see data/README.md)"
+    )
     return folder
 
 

@@ -42,7 +42,8 @@ def test_fig8_computation(fig8):
 
 
 def test_fig8_plot(fig8, tmp_path, monkeypatch):
-    matplotlib = pytest.importorskip("matplotlib")
+    import matplotlib  # installed in the test venv by scripts/test-python.sh
+
     matplotlib.use("Agg")
     ns, _, plot = fig8
     monkeypatch.chdir(tmp_path)
@@ -52,9 +53,8 @@ def test_fig8_plot(fig8, tmp_path, monkeypatch):
 
 def test_pitching_example(monkeypatch):
     repo_root = README.parents[1]
-    frame = repo_root.parent / "shared" / "data" / "mcalister1982" / "frame_10208.csv"
-    if not frame.is_file():
-        pytest.skip(f"measured frame {frame} is missing (shared/ next to the repository)")
+    frame = repo_root / "data" / "mcalister1982" / "frame_10208.csv"
+    assert frame.is_file(), f"measured frame {frame} is missing (vendored, see data/README.md)"
     import contextlib
     import io
 

@@ -290,7 +290,7 @@ fn run(cli: Cli) -> Result<()> {
         Command::UaDriver(a) => ua_driver_cmd::run(a),
         Command::Case { command } => match command {
             CaseCommand::Show => {
-                print!("{}", stallflutter::case::DOS_SANTOS_2017_TOML);
+                print!("{}", stallflutter::case::commented_case_toml());
                 Ok(())
             }
             CaseCommand::Check { case } => {

@@ -71,6 +71,12 @@ pub struct Columns {
     /// Unit of the plunge column.
     #[arg(long, value_enum, default_value = "mm")]
     plunge_unit: LengthArg,
+}
+
+/// Airspeed of the records (wind-on tests: `measured bifurcation|spectra|onset`). Without
+/// either flag, the airspeed of a file is read from the `summary.json` beside it.
+#[derive(Args, Clone, Default)]
+pub struct SpeedArgs {
     /// Airspeed column (m/s), for long-format files with several airspeeds.
     #[arg(long)]
     speed_column: Option<String>,
@@ -80,7 +86,8 @@ pub struct Columns {
 }
 
 impl Columns {
-    fn map(&self) -> ColumnMap {
+    /// The column map, with the airspeed column `speed` (None: one airspeed per file).
+    fn map(&self, speed: Option<String>) -> ColumnMap {
         ColumnMap {
             time: self.time.clone(),
             time_unit: match self.time_unit {
@@ -97,7 +104,7 @@ impl Columns {
                 LengthArg::Mm => LengthUnit::Mm,
                 LengthArg::M => LengthUnit::M,
             },
-            speed: self.speed_column.clone(),
+            speed,
         }
     }
 }
@@ -109,6 +116,8 @@ pub struct MeasuredArgs {
     files: Vec<PathBuf>,
     #[command(flatten)]
     columns: Columns,
+    #[command(flatten)]
+    speeds: SpeedArgs,
     /// Fraction of each record, at its end, taken as settled.
     #[arg(long, default_value_t = 0.5)]
     settle: f64,
@@ -149,7 +158,7 @@ pub struct SpringArgs {
 
 #[derive(Args)]
 pub struct DecayArgs {
-    /// CSV file with the free decay (pitch and plunge).
+    /// CSV file with the wind-off free decay (time, pitch and plunge; no airspeed).
     file: PathBuf,
     #[command(flatten)]
     columns: Columns,
@@ -185,8 +194,8 @@ fn summary_speed(path: &Path) -> Option<f64> {
     v["speed_m_s"].as_f64()
 }
 
-fn load_records(files: &[PathBuf], c: &Columns) -> Result<Vec<Record>> {
-    let map = c.map();
+fn load_records(files: &[PathBuf], cols: &Columns, c: &SpeedArgs) -> Result<Vec<Record>> {
+    let map = cols.map(c.speed_column.clone());
     if c.speed.is_some() && files.len() > 1 {
         return Err(user(
             "--speed applies to a single file; use --speed-column or summary.json files",
@@ -227,7 +236,7 @@ fn check_settle(s: f64) -> Result<()> {
 
 fn bifurcation_cmd(a: MeasuredArgs) -> Result<()> {
     check_settle(a.settle)?;
-    let recs = load_records(&a.files, &a.columns)?;
+    let recs = load_records(&a.files, &a.columns, &a.speeds)?;
     let record = MeasuredBifurcationRecord {
         points: bifurcation(&recs, a.settle),
     };
@@ -388,7 +397,7 @@ fn bifurcation_cmd(a: MeasuredArgs) -> Result<()> {
 
 fn spectra_cmd(a: MeasuredArgs) -> Result<()> {
     check_settle(a.settle)?;
-    let recs = load_records(&a.files, &a.columns)?;
+    let recs = load_records(&a.files, &a.columns, &a.speeds)?;
     let dir = a
         .out
         .clone()
@@ -469,7 +478,7 @@ fn spectra_cmd(a: MeasuredArgs) -> Result<()> {
 
 fn onset_cmd(a: MeasuredArgs) -> Result<()> {
     check_settle(a.settle)?;
-    let recs = load_records(&a.files, &a.columns)?;
+    let recs = load_records(&a.files, &a.columns, &a.speeds)?;
     let est = onset(&recs, a.settle, 3, 0.5);
     if let Some(dir) = &a.out {
         create_dir(dir)?;
@@ -658,11 +667,12 @@ fn decay_cmd(a: DecayArgs) -> Result<()> {
     if !(a.fmax.is_finite() && a.fmax > 0.0) {
         return Err(user(format!("--fmax must be > 0 Hz, got {}", a.fmax)));
     }
-    let mut cols = a.columns.clone();
-    if cols.speed.is_none() && cols.speed_column.is_none() {
-        cols.speed = Some(1.0); // wind-off: the airspeed is irrelevant here
-    }
-    let recs = load_records(std::slice::from_ref(&a.file), &cols)?;
+    // A wind-off test: no airspeed (the record is read as one run at a nominal speed).
+    let wind_off = SpeedArgs {
+        speed_column: None,
+        speed: Some(1.0),
+    };
+    let recs = load_records(std::slice::from_ref(&a.file), &a.columns, &wind_off)?;
     let r = &recs[0];
     let fs = r.sample_rate();
     let k0 = ((a.skip.max(0.0)) * fs) as usize;

@@ -18,21 +18,20 @@ fn json(out: &Output) -> serde_json::Value {
     serde_json::from_slice(&out.stdout).expect("stdout is one JSON object")
 }
 
-/// `shared/data/mcalister1982` beside the repository root (`<root>/../shared`).
-fn data_dir() -> Option<PathBuf> {
+/// The vendored NASA TM-84245 frames, `data/mcalister1982/` of the repository (`data/README.md`).
+/// Panics (the test fails) when the folder or the frame the tests read is missing: the data are
+/// part of the repository, a missing file is a broken checkout, not a reason to skip.
+fn data_dir() -> PathBuf {
     let d = PathBuf::from(concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/../../../shared/data/mcalister1982"
+        "/../../data/mcalister1982"
     ));
-    if d.is_dir() {
-        Some(d)
-    } else {
-        eprintln!(
-            "SKIPPED: measured frames not found at {} (expected shared/ beside the repository root)",
-            d.display()
-        );
-        None
-    }
+    assert!(
+        d.join("frame_10208.csv").is_file(),
+        "measured frames missing: {}/frame_10208.csv (vendored in the repository, see data/README.md)",
+        d.display()
+    );
+    d
 }
 
 fn tmpdir(name: &str) -> PathBuf {
@@ -69,7 +68,7 @@ fn pitching_json_has_the_documented_keys() {
 
 #[test]
 fn pitching_compare_on_a_shipped_frame() {
-    let Some(d) = data_dir() else { return };
+    let d = data_dir();
     let frame = d.join("frame_10208.csv");
     let out_dir = tmpdir("cmp");
     let v = json(&run(&[

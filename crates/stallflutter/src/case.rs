@@ -290,6 +290,30 @@ pub enum AeroKind {
 }
 
 impl AeroKind {
+    /// Every model, in the order of the documentation.
+    pub const ALL: [AeroKind; 7] = [
+        AeroKind::Bl,
+        AeroKind::BlAttached,
+        AeroKind::Wagner,
+        AeroKind::QuasiSteady,
+        AeroKind::Theodorsen,
+        AeroKind::UaBlGonzalez,
+        AeroKind::UaBlMinnemaPierce,
+    ];
+
+    /// One-line description (the comment of `model` in [`commented_case_toml`]).
+    pub fn summary(self) -> &'static str {
+        match self {
+            AeroKind::Bl => "Beddoes-Leishman dynamic stall, 12 states (the paper's model)",
+            AeroKind::BlAttached => "its attached-flow part, 8 states (linear aerodynamics)",
+            AeroKind::Wagner => "thin airfoil, Wagner function (2 states) + apparent mass",
+            AeroKind::QuasiSteady => "thin airfoil, quasi-steady (C(k) = 1) + apparent mass",
+            AeroKind::Theodorsen => "Theodorsen C(k), p-k method: `flutter` only",
+            AeroKind::UaBlGonzalez => "OpenFAST UnsteadyAero UAMod 2; needs [aero.polar]",
+            AeroKind::UaBlMinnemaPierce => "OpenFAST UnsteadyAero UAMod 3; needs [aero.polar]",
+        }
+    }
+
     /// Name as used on the command line and in case files.
     pub fn as_str(self) -> &'static str {
         match self {
@@ -312,23 +336,61 @@ impl AeroKind {
 impl std::str::FromStr for AeroKind {
     type Err = Error;
     fn from_str(s: &str) -> Result<Self> {
-        match s {
-            "bl" => Ok(AeroKind::Bl),
-            "bl-attached" => Ok(AeroKind::BlAttached),
-            "wagner" => Ok(AeroKind::Wagner),
-            "quasi-steady" => Ok(AeroKind::QuasiSteady),
-            "theodorsen" => Ok(AeroKind::Theodorsen),
-            "ua-bl-gonzalez" => Ok(AeroKind::UaBlGonzalez),
-            "ua-bl-minnema-pierce" => Ok(AeroKind::UaBlMinnemaPierce),
-            _ => Err(Error::invalid(
-                "aero.model",
-                format!(
-                    "unknown model `{s}` (expected `bl`, `bl-attached`, `wagner`, \
-                     `quasi-steady`, `theodorsen`, `ua-bl-gonzalez` or `ua-bl-minnema-pierce`)"
-                ),
-            )),
+        if let Some(k) = AeroKind::ALL.into_iter().find(|k| k.as_str() == s) {
+            return Ok(k);
         }
+        let names: Vec<String> = AeroKind::ALL
+            .iter()
+            .map(|k| format!("`{}`", k.as_str()))
+            .collect();
+        let (last, rest) = names.split_last().unwrap_or((&names[0], &[]));
+        Err(Error::invalid(
+            "aero.model",
+            format!(
+                "unknown model `{s}` (expected {} or {last})",
+                rest.join(", ")
+            ),
+        ))
     }
+}
+
+/// The built-in case as `stallflutter case show` prints it: [`DOS_SANTOS_2017_TOML`] with the
+/// comment of `[aero] model` generated from [`AeroKind::ALL`] (every model with its
+/// [`AeroKind::summary`]), so that the list cannot drift from the code. `cases/dos-santos-2017.toml`
+/// holds the same text (checked by a test).
+pub fn commented_case_toml() -> String {
+    let mut out = String::with_capacity(DOS_SANTOS_2017_TOML.len() + 1024);
+    let mut in_aero = false;
+    for line in DOS_SANTOS_2017_TOML.lines() {
+        let trimmed = line.trim_start();
+        if trimmed.starts_with('[') {
+            in_aero = trimmed.starts_with("[aero]");
+        }
+        // The generated comment replaces the hand-written one above `model = ...`.
+        if in_aero && (trimmed.starts_with("# model:") || trimmed.starts_with("#   \"")) {
+            continue;
+        }
+        if in_aero && trimmed.starts_with("model =") {
+            out.push_str("# model: one of\n");
+            let width = AeroKind::ALL
+                .iter()
+                .map(|k| k.as_str().len())
+                .max()
+                .unwrap_or(0)
+                + 2;
+            for k in AeroKind::ALL {
+                let name = format!("\"{}\"", k.as_str());
+                out.push_str(&format!("#   {name:<width$}  {}\n", k.summary()));
+            }
+            // The value without its trailing comment.
+            out.push_str(line.split('#').next().unwrap_or(line).trim_end());
+            out.push('\n');
+            continue;
+        }
+        out.push_str(line);
+        out.push('\n');
+    }
+    out
 }
 
 /// Aerodynamics.

@@ -500,3 +500,9 @@ enum TimeDomain {
     Wagner,
     QuasiSteady,
 }
+
+/// The Rust blocks of the repository's README, compiled and run as doc tests (so that the
+/// README's example cannot rot); exists only under `cargo test --doc`.
+#[cfg(doctest)]
+#[doc = include_str!("../../../README.md")]
+pub struct ReadmeDoctests;

@@ -1,7 +1,7 @@
 //! Physics checks of the library against theory and independent computations.
 //!
 //! Every expected value here is derived in this file from the model spec
-//! (`../shared/reference/model-spec.md`) or from an independent calculation (closed-form
+//! (`data/reference/model-spec.md`) or from an independent calculation (closed-form
 //! indicial responses, exact matrix exponentials, an independently assembled linear flutter
 //! matrix, quadratic/quartic characteristic polynomials); none is copied from a run of the
 //! library. Tolerances are stated next to each assertion.
