@@ -82,8 +82,8 @@ impl PyCase {
             }
             _ => os_error(py, &e, &shown),
         })?;
-        let mut case = Case::from_toml_str(&text)
-            .map_err(|e| toml_err(py, e, &text, Some(&shown)))?;
+        let mut case =
+            Case::from_toml_str(&text).map_err(|e| toml_err(py, e, &text, Some(&shown)))?;
         // [aero.polar] file is relative to the case file.
         stallflutter::aero::polar_bl::load_polar(&mut case, path.parent())
             .map_err(|e| case_err_prefixed(py, e, Some(&shown)))?;
