@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Render the HTML report of `stallflutter reproduce --out DIR` in a real browser (headless
 # Chromium) and check it:
-#   * every <img> has loaded (complete and naturalWidth > 0),
+#   * every <img> has loaded (complete and naturalWidth > 0), every figure inlined as <svg> has
+#     a non-empty box and drawn content,
 #   * nothing overflows the page horizontally (document.documentElement.scrollWidth <= innerWidth)
 #     at a 1280 px wide window (set WIDTH=... for another width),
 #   * no console error, no uncaught exception, no resource that failed to load.
@@ -70,11 +71,28 @@ probe = r"""<script>
       if (imgs[i].complete && imgs[i].naturalWidth > 0) { ok++; }
       else { problems.push("image not loaded: " + imgs[i].getAttribute("src")); }
     }
+    // Figures inlined as SVG: rendered with a non-empty box, with drawn content, and inside
+    // the window's width.
+    var svgs = Array.prototype.filter.call(document.querySelectorAll("svg"), function (s) {
+      return !s.parentElement.closest("svg");
+    });
+    var svgOk = 0;
+    svgs.forEach(function (s, i) {
+      var r = s.getBoundingClientRect();
+      if (!(r.width > 0 && r.height > 0)) {
+        problems.push("inline SVG figure " + (i + 1) + " has an empty box");
+      } else if (!s.querySelector("path, line, polyline, polygon, rect, circle, text")) {
+        problems.push("inline SVG figure " + (i + 1) + " draws nothing");
+      } else if (r.right > window.innerWidth + 0.5) {
+        problems.push("inline SVG figure " + (i + 1) + " overflows: right edge " + r.right);
+      } else { svgOk++; }
+    });
     var sw = document.documentElement.scrollWidth, iw = window.innerWidth;
     if (sw > iw) { problems.push("horizontal overflow: scrollWidth " + sw + " > innerWidth " + iw); }
     var out = document.createElement("pre");
     out.id = "check-report-result";
     out.textContent = M + " images=" + imgs.length + " loaded=" + ok +
+      " svg_figures=" + svgs.length + " svg_drawn=" + svgOk +
       " scrollWidth=" + sw + " innerWidth=" + iw + "\n" +
       problems.map(function (p) { return M + "-PROBLEM " + p; }).join("\n");
     document.body.appendChild(out);
@@ -108,10 +126,12 @@ problems="$(grep -o 'CHECK-REPORT-PROBLEM [^<]*' "$dom" || true)"
 # Console messages of level error that Chromium logged itself (e.g. before the probe ran).
 console="$(grep -E 'CONSOLE.*(Uncaught|Error)' "$log" || true)"
 images="$(sed -E 's/.*images=([0-9]+).*/\1/' <<<"$summary")"
+svgs="$(sed -E 's/.*svg_figures=([0-9]+).*/\1/' <<<"$summary")"
 [[ "$images" =~ ^[0-9]+$ ]] || images=0
+[[ "$svgs" =~ ^[0-9]+$ ]] || svgs=0
 echo "$report at ${width} px: ${summary#CHECK-REPORT }"
 status=0
-if [[ "$images" -lt 1 ]]; then
+if [[ $((images + svgs)) -lt 1 ]]; then
     echo "FAIL: the report has no figure" >&2
     status=1
 fi
