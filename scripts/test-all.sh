@@ -7,4 +7,7 @@ cd "$root"
 echo "== Rust: cargo test --workspace --release"
 cargo test --workspace --release
 echo "== Python: scripts/test-python.sh"
-bash "$root/scripts/test-python.sh"
+# `cargo test` has just built target/release/stallflutter (the CLI tests run it); a separate
+# `cargo build -p stallflutter-cli` would rebuild the library with another feature set (no
+# dev-dependencies), ~3 min on 2 cores, for the same code.
+STALLFLUTTER_CLI_BUILT=1 bash "$root/scripts/test-python.sh"

@@ -13,8 +13,12 @@ cd "$root"
 python="${PYTHON:-python3}"
 venv="$root/target/pyvenv"
 
-echo "== building the CLI (cargo build --release -p stallflutter-cli)"
-cargo build --release -p stallflutter-cli
+if [[ "${STALLFLUTTER_CLI_BUILT:-}" == 1 && -x "$root/target/release/stallflutter" ]]; then
+    echo "== the CLI was built by cargo test (scripts/test-all.sh): target/release/stallflutter"
+else
+    echo "== building the CLI (cargo build --release -p stallflutter-cli)"
+    cargo build --release -p stallflutter-cli
+fi
 
 echo "== virtual environment $venv"
 if [[ ! -x "$venv/bin/python" ]] || ! "$venv/bin/python" -c 'import sys' 2>/dev/null; then
