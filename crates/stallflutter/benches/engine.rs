@@ -135,7 +135,10 @@ fn benches(c: &mut Criterion) {
     group.bench_function("reproduce_without_continuation", |b| {
         b.iter(|| {
             model
-                .reproduce(black_box(&no_continuation), &stallflutter::paper::NoProgress)
+                .reproduce(
+                    black_box(&no_continuation),
+                    &stallflutter::paper::NoProgress,
+                )
                 .expect("reproduce")
         })
     });
