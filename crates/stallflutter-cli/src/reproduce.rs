@@ -142,6 +142,10 @@ fn panel(title: impl Into<String>, xlabel: &str, ylabel: &str, series: Vec<Serie
 /// dashed (the sweep's markers are black, blue and vermilion).
 const CONTINUATION_STYLE: usize = 3;
 
+/// Consecutive continuation points farther apart than this (m/s) are not joined by a line
+/// (the branch steps are 0.01–0.2 m/s).
+const CONTINUATION_GAP_M_S: f64 = 0.5;
+
 /// What a continuation overlay draws of each orbit point.
 #[derive(Clone, Copy)]
 enum Overlay {
@@ -171,7 +175,14 @@ fn continuation_series(rep: &Reproduction, preset: f64, what: Overlay) -> Vec<Se
     let mut runs: Vec<(bool, Vec<&stallflutter::continuation::BranchRecord>)> = Vec::new();
     let mut last: Option<(usize, bool)> = None;
     for p in &rec.branch {
+        // A corrector that jumped along a kink of the model to a distant part of the branch
+        // (docs/continuation.md, Limits) leaves a gap: do not draw a line across it.
+        let jump = runs
+            .last()
+            .and_then(|r| r.1.last())
+            .is_some_and(|q| (q.speed_m_s - p.speed_m_s).abs() > CONTINUATION_GAP_M_S);
         match (last, runs.last_mut()) {
+            _ if jump => runs.push((p.stable, vec![p])),
             (Some((seg, st)), Some(run)) if seg == p.segment && st == p.stable => run.1.push(p),
             (Some((seg, _)), Some(run)) if seg == p.segment => {
                 let prev = run.1[run.1.len() - 1];

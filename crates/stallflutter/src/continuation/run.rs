@@ -562,18 +562,20 @@ impl<'m> Run<'m> {
                         } else {
                             self.kink_at(&oa)
                         };
-                        let speed = if tu > 0.0 {
-                            oa.speed_m_s.max(ob.speed_m_s)
+                        // The turning point is the bracket end farthest along the turn;
+                        // its cycle is the fold's (the two ends can lie far apart where the
+                        // corrector jumps along a kink).
+                        let far = if (oa.speed_m_s > ob.speed_m_s) == (tu > 0.0) {
+                            &oa
                         } else {
-                            oa.speed_m_s.min(ob.speed_m_s)
+                            &ob
                         };
+                        let speed = far.speed_m_s;
                         self.folds.push(Fold {
                             speed_m_s: speed,
                             reduced_velocity: speed / bw,
-                            pitch_amplitude_deg: 0.5
-                                * (oa.pitch_amplitude_deg + ob.pitch_amplitude_deg),
-                            plunge_amplitude_mm: 0.5
-                                * (oa.plunge_amplitude_mm + ob.plunge_amplitude_mm),
+                            pitch_amplitude_deg: far.pitch_amplitude_deg,
+                            plunge_amplitude_mm: far.plunge_amplitude_mm,
                             segment: seg_index,
                             smooth,
                             note,
