@@ -165,7 +165,7 @@ pub fn run(a: ContinueArgs) -> Result<()> {
     }
     print_tables(&c, &record);
     if let Some(dir) = &a.out {
-        println!(
+        outln!(
             "wrote {}/branch.csv, equilibrium.csv, continuation.json, bifurcation.svg, bifurcation.png",
             dir.display()
         );
@@ -174,7 +174,7 @@ pub fn run(a: ContinueArgs) -> Result<()> {
 }
 
 fn print_tables(c: &Continuation, r: &ContinuationRecord) {
-    println!(
+    outln!(
         "Continuation: preset {} deg, {} aerodynamics, {:.4}-{:.4} m/s ({} flow maps, {:.2} Newton iterations per point)",
         c.preset_deg,
         c.aero,
@@ -184,16 +184,16 @@ fn print_tables(c: &Continuation, r: &ContinuationRecord) {
         c.stats.newton_iterations_per_point
     );
     if c.hopf.is_empty() {
-        println!("Hopf points: none in the range");
+        outln!("Hopf points: none in the range");
     }
     for h in &c.hopf {
-        println!(
+        outln!(
             "Hopf point: U = {:.6} m/s (U/(b w_t) = {:.6}), {:.4} Hz, {}",
             h.speed_m_s, h.reduced_velocity, h.frequency_hz, h.kind
         );
     }
     for f in &c.folds {
-        println!(
+        outln!(
             "fold of cycles: U = {:.6} m/s (U/(b w_t) = {:.6}), pitch amplitude {:.4} deg{}",
             f.speed_m_s,
             f.reduced_velocity,
@@ -206,11 +206,11 @@ fn print_tables(c: &Continuation, r: &ContinuationRecord) {
         );
     }
     for o in &c.other_bifurcations {
-        println!("{}: U = {:.6} m/s ({})", o.kind, o.speed_m_s, o.note);
+        outln!("{}: U = {:.6} m/s ({})", o.kind, o.speed_m_s, o.note);
     }
-    println!("onset: {}", c.onset().sentence);
+    outln!("onset: {}", c.onset().sentence);
     for (k, s) in c.segments.iter().enumerate() {
-        println!(
+        outln!(
             "branch {k} from the {} at {:.4} m/s: {} points, ended: {}{}",
             s.start,
             s.start_speed_m_s,
@@ -223,12 +223,12 @@ fn print_tables(c: &Continuation, r: &ContinuationRecord) {
             }
         );
     }
-    println!(
+    outln!(
         "{:>10} {:>10} {:>10} {:>12} {:>12} {:>10}  stable",
         "U (m/s)", "U/(b w_t)", "T (s)", "pitch (deg)", "plunge (mm)", "max |mu|"
     );
     for p in &r.branch {
-        println!(
+        outln!(
             "{:>10.5} {:>10.5} {:>10.5} {:>12.4} {:>12.4} {:>10.5}  {}",
             p.speed_m_s,
             p.reduced_velocity,

@@ -8,9 +8,23 @@ use stallflutter::paper::Settings;
 use stallflutter::records::SimulationRecord;
 use stallflutter::sweep::{speed_range, BranchKind, SweepOptions};
 use stallflutter::{AeroKind, Case, Model};
-use std::io::IsTerminal;
+use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+
+/// Print to the collected stdout ([`output::flush_stdout`] writes it at the end).
+macro_rules! out {
+    ($($t:tt)*) => { $crate::output::push(&format!($($t)*)) };
+}
+
+/// Print a line to the collected stdout.
+macro_rules! outln {
+    () => { $crate::output::push("\n") };
+    ($($t:tt)*) => {{
+        $crate::output::push(&format!($($t)*));
+        $crate::output::push("\n");
+    }};
+}
 
 mod continue_cmd;
 mod measured_cmd;
@@ -250,27 +264,62 @@ pub(crate) fn user(msg: impl Into<String>) -> anyhow::Error {
     UserError(msg.into()).into()
 }
 
-fn main() -> ExitCode {
-    // Behave like a Unix filter: a closed pipe (`stallflutter ... | head`) ends the process
-    // quietly instead of panicking in println!.
-    #[cfg(unix)]
-    // SAFETY: restoring the default disposition of SIGPIPE before any thread is started.
-    unsafe {
-        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+/// Exit code of an error (README, `docs/reliability.md`): the library's scheme
+/// ([`stallflutter::Error::exit_code`]: 2 input, 3 numerical, 4 I/O, 130 interrupted), 2 for
+/// the CLI's own argument errors, 4 for any other I/O error, 1 for anything else (a bug).
+fn exit_code(e: &anyhow::Error) -> u8 {
+    if let Some(l) = e.downcast_ref::<stallflutter::Error>() {
+        return l.exit_code();
     }
-    let cli = Cli::parse();
-    match run(cli) {
-        Ok(()) => ExitCode::SUCCESS,
+    if e.downcast_ref::<UserError>().is_some() {
+        return stallflutter::error::EXIT_USER;
+    }
+    if e.chain().any(|c| c.downcast_ref::<std::io::Error>().is_some()) {
+        return stallflutter::error::EXIT_IO;
+    }
+    1
+}
+
+fn main() -> ExitCode {
+    // stdout is written once, at the end, by output::flush_stdout: a failed write (a full
+    // disk, a closed pipe) is an I/O error with exit code 4, not a panic or a signal.
+    #[cfg(unix)]
+    // SAFETY: ignoring SIGPIPE before any thread is started; writes then fail with EPIPE.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_IGN);
+    }
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
         Err(e) => {
-            let is_user = e.downcast_ref::<UserError>().is_some()
-                || e.downcast_ref::<stallflutter::Error>()
-                    .is_some_and(|e| e.is_user_error());
-            eprintln!("error: {e:#}");
-            if is_user {
-                ExitCode::from(2)
-            } else {
-                ExitCode::from(1)
+            // --help and --version print on stdout; a failed write must not panic either.
+            let code = if e.use_stderr() { 2 } else { 0 };
+            let text = e.render().to_string();
+            if e.use_stderr() {
+                let _ = std::io::stderr().write_all(text.as_bytes());
+                return ExitCode::from(code);
             }
+            output::push(&text);
+            return match output::flush_stdout() {
+                Ok(()) => ExitCode::from(code),
+                Err(e) => {
+                    let _ = writeln!(std::io::stderr(), "error: {e}");
+                    ExitCode::from(stallflutter::error::EXIT_IO)
+                }
+            };
+        }
+    };
+    let result = run(cli);
+    // What was printed before an error still goes out.
+    let flushed = output::flush_stdout();
+    match (result, flushed) {
+        (Ok(()), Ok(())) => ExitCode::SUCCESS,
+        (Err(e), _) => {
+            let _ = writeln!(std::io::stderr(), "error: {e:#}");
+            ExitCode::from(exit_code(&e))
+        }
+        (Ok(()), Err(e)) => {
+            let _ = writeln!(std::io::stderr(), "error: {e}");
+            ExitCode::from(e.exit_code())
         }
     }
 }
@@ -290,12 +339,12 @@ fn run(cli: Cli) -> Result<()> {
         Command::UaDriver(a) => ua_driver_cmd::run(a),
         Command::Case { command } => match command {
             CaseCommand::Show => {
-                print!("{}", stallflutter::case::DOS_SANTOS_2017_TOML);
+                out!("{}", stallflutter::case::DOS_SANTOS_2017_TOML);
                 Ok(())
             }
             CaseCommand::Check { case } => {
                 let c = load_case(Some(&case))?;
-                println!("{}: ok ({})", case.display(), c.name);
+                outln!("{}: ok ({})", case.display(), c.name);
                 Ok(())
             }
         },
@@ -307,7 +356,17 @@ pub(crate) fn load_case(path: Option<&Path>) -> Result<Case> {
         None => Ok(Case::dos_santos_2017()),
         Some(p) => {
             // Reads the case's [aero.polar] file relative to the case file, too.
-            Case::from_toml_file(p).map_err(|e| user(format!("{}: {e}", p.display())))
+            Case::from_toml_file(p).map_err(|e| match e {
+                // Invalid values: the message names the file too.
+                stallflutter::Error::Invalid { field, reason } => {
+                    stallflutter::Error::Invalid {
+                        field,
+                        reason: format!("{reason} (in {})", p.display()),
+                    }
+                    .into()
+                }
+                e => e.into(),
+            })
         }
     }
 }
@@ -367,11 +426,11 @@ fn flutter(a: FlutterArgs) -> Result<()> {
     } else {
         "eigenvalues at the static equilibrium"
     };
-    println!(
+    outln!(
         "Linear flutter ({} aerodynamics, {method})",
         model.aero_kind().as_str()
     );
-    println!(
+    outln!(
         "{:>10}  {:>12}  {:>10}  {:>10}  status",
         "preset deg", "U_F (m/s)", "U/(b w_t)", "f_F (Hz)"
     );
@@ -379,9 +438,9 @@ fn flutter(a: FlutterArgs) -> Result<()> {
         let (p, status, note) = (r.preset_deg, r.status, &r.note);
         match (r.flutter_speed_m_s, r.reduced_velocity, r.frequency_hz) {
             (Some(u), Some(v), Some(f)) => {
-                println!("{p:>10.2}  {u:>12.4}  {v:>10.4}  {f:>10.4}  {status}")
+                outln!("{p:>10.2}  {u:>12.4}  {v:>10.4}  {f:>10.4}  {status}")
             }
-            _ => println!(
+            _ => outln!(
                 "{p:>10.2}  {:>12}  {:>10}  {:>10}  {status}: {note}",
                 "-", "-", "-"
             ),
@@ -407,7 +466,7 @@ fn simulate(a: SimulateArgs) -> Result<()> {
     if a.common.json {
         return print_json(&summary);
     }
-    println!(
+    outln!(
         "Simulation: U = {speed:.4} m/s (U/(b w_t) = {:.4}), preset {preset} deg, {} aerodynamics, dt = {} s, {} s",
         speed / model.b_omega_pitch(),
         model.aero_kind().as_str(),
@@ -415,33 +474,33 @@ fn simulate(a: SimulateArgs) -> Result<()> {
         opt.duration
     );
     if s.response.as_str() == "diverging" {
-        println!(
+        outln!(
             "  stopped at t = {:.4} s: the response diverges",
             sim.steps as f64 * opt.dt
         );
     }
-    println!(
+    outln!(
         "  settled window {:.2}-{:.2} s, {} cycles",
         s.window_s[0], s.window_s[1], s.cycles
     );
-    println!("  response           {}", s.response.as_str());
-    println!(
+    outln!("  response           {}", s.response.as_str());
+    outln!(
         "  pitch  (deg)       mean {:>9.4}   peak-to-peak {:>9.4}   [{:.4}, {:.4}]",
         s.pitch_mean_deg, s.pitch_pp_deg, s.pitch_min_deg, s.pitch_max_deg
     );
-    println!(
+    outln!(
         "  plunge (mm)        mean {:>9.4}   peak-to-peak {:>9.4}   [{:.4}, {:.4}]",
         s.plunge_mean_mm, s.plunge_pp_mm, s.plunge_min_mm, s.plunge_max_mm
     );
     match s.frequency_hz {
-        Some(f) => println!("  frequency (Hz)     {f:.4}"),
-        None => println!("  frequency (Hz)     -"),
+        Some(f) => outln!("  frequency (Hz)     {f:.4}"),
+        None => outln!("  frequency (Hz)     -"),
     }
     if let Some(g) = s.growth_rate_per_s {
-        println!("  growth rate (1/s)  {g:.5}");
+        outln!("  growth rate (1/s)  {g:.5}");
     }
     if let Some(dir) = &a.out {
-        println!("  wrote {}/timeseries.csv and summary.json", dir.display());
+        outln!("  wrote {}/timeseries.csv and summary.json", dir.display());
     }
     Ok(())
 }
@@ -477,7 +536,7 @@ fn stability(a: StabilityArgs) -> Result<()> {
     if a.common.json {
         return print_json(&st);
     }
-    println!(
+    outln!(
         "Equilibrium at U = {speed:.4} m/s, preset {preset} deg ({}): alpha = {:.4} deg, pitch = {:.4} deg, plunge hb = {:.6}",
         model.aero_kind().as_str(),
         st.alpha_deg,
@@ -485,19 +544,19 @@ fn stability(a: StabilityArgs) -> Result<()> {
         st.plunge_hb
     );
     for n in &st.nonsmooth {
-        println!("  note: {n}");
+        outln!("  note: {n}");
     }
-    println!(
+    outln!(
         "{:>14}  {:>14}  {:>10}  {:>12}  {:>10}",
         "Re (1/s)", "Im (rad/s)", "f (Hz)", "f_n (Hz)", "zeta"
     );
     for m in &st.modes {
-        println!(
+        outln!(
             "{:>14.5}  {:>14.5}  {:>10.4}  {:>12.4}  {:>10.5}",
             m.real, m.imag, m.frequency_hz, m.natural_frequency_hz, m.damping_ratio
         );
     }
-    println!(
+    outln!(
         "real eigenvalues (1/s): {}",
         st.real_eigenvalues
             .iter()
@@ -554,7 +613,7 @@ fn sweep_cmd(a: SweepArgs) -> Result<()> {
     if a.common.json {
         return print_json(&record);
     }
-    println!(
+    outln!(
         "{:>8} {:>8} {:>6} {:>10} {:>10} {:>11} {:>11} {:>8}  response",
         "preset",
         "U (m/s)",
@@ -566,7 +625,7 @@ fn sweep_cmd(a: SweepArgs) -> Result<()> {
         "f (Hz)"
     );
     for p in rows {
-        println!(
+        outln!(
             "{:>8.2} {:>8.3} {:>6} {:>10.3} {:>10.3} {:>11.3} {:>11.3} {:>8}  {}",
             p.preset_deg,
             p.speed_m_s,
@@ -582,7 +641,7 @@ fn sweep_cmd(a: SweepArgs) -> Result<()> {
         );
     }
     if let Some(dir) = &a.out {
-        println!(
+        outln!(
             "wrote {}/bifurcation.csv, bifurcation.svg, bifurcation.png",
             dir.display()
         );
@@ -612,14 +671,14 @@ fn reproduce_cmd(a: ReproduceArgs) -> Result<()> {
         if a.json {
             return print_json(&study);
         }
-        println!(
+        outln!(
             "Readings study of {} ({} readings) in {:.1} s; wrote {}/readings.csv",
             source,
             study.rows.len(),
             t0.elapsed().as_secs_f64(),
             a.out.display()
         );
-        println!(
+        outln!(
             "{:>10} {:>11} {:>17} {:>14} {:>10} {:>8} {:>7}  agree",
             "A1", "A2", "A3", "A8", "U_F (m/s)", "f_F (Hz)", "Uc/Uc0"
         );
@@ -627,7 +686,7 @@ fn reproduce_cmd(a: ReproduceArgs) -> Result<()> {
             let f = |v: Option<f64>, d: usize| {
                 v.map(|x| format!("{x:.d$}")).unwrap_or_else(|| "-".into())
             };
-            println!(
+            outln!(
                 "{:>10} {:>11} {:>17} {:>14} {:>10} {:>8} {:>7}  {}/{}{}",
                 stallflutter::paper::serde_name(&r.plunge_length),
                 stallflutter::paper::serde_name(&r.plunge_stiffness),
@@ -650,19 +709,19 @@ fn reproduce_cmd(a: ReproduceArgs) -> Result<()> {
     if a.json {
         return print_json(summary);
     }
-    println!(
+    outln!(
         "Reproduced dos Santos et al. (2017) on {} ({}) in {:.1} s; wrote {}/report.html",
         summary.case.name,
         source,
         t0.elapsed().as_secs_f64(),
         a.out.display()
     );
-    println!(
+    outln!(
         "  {} of {} statements of the paper agree",
         summary.agreeing, summary.total
     );
     for c in &summary.paper_checks {
-        println!(
+        outln!(
             "  [{}] {} -- measured: {}",
             if c.agrees { "agrees  " } else { "DIFFERS " },
             c.statement,

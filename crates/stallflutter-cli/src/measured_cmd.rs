@@ -364,13 +364,13 @@ fn bifurcation_cmd(a: MeasuredArgs) -> Result<()> {
     if a.json {
         return print_json(&record);
     }
-    println!(
+    outln!(
         "{:>8} {:>10} {:>10} {:>11} {:>11} {:>8}  response",
         "U (m/s)", "pitch max", "pitch min", "plunge max", "plunge min", "f (Hz)"
     );
     for p in pts {
         let s = &p.summary;
-        println!(
+        outln!(
             "{:>8.3} {:>10.3} {:>10.3} {:>11.3} {:>11.3} {:>8}  {}",
             p.speed_m_s,
             s.pitch_max_deg,
@@ -458,7 +458,7 @@ fn spectra_cmd(a: MeasuredArgs) -> Result<()> {
     if a.json {
         print_json(&record)?;
     } else {
-        println!(
+        outln!(
             "wrote {}/spectra.csv, pitch_spectra.svg/.png, plunge_spectra.svg/.png ({} airspeeds)",
             dir.display(),
             recs.len()
@@ -507,20 +507,20 @@ fn onset_cmd(a: MeasuredArgs) -> Result<()> {
         return print_json(&est);
     }
     let f = |v: Option<f64>| v.map(|x| format!("{x:.3}")).unwrap_or("-".into());
-    println!("Hopf onset from {} records", recs.len());
-    println!(
+    outln!("Hopf onset from {} records", recs.len());
+    outln!(
         "  from LCO amplitudes (pp^2 -> 0): {} ± {} m/s  ({} points)",
         f(est.onset_from_amplitude_m_s),
         f(est.amplitude_uncertainty_m_s),
         est.amplitude_points.len()
     );
-    println!(
+    outln!(
         "  from decay damping (zeta -> 0):  {} ± {} m/s  ({} points)",
         f(est.onset_from_damping_m_s),
         f(est.damping_uncertainty_m_s),
         est.damping_points.len()
     );
-    println!(
+    outln!(
         "  combined:                        {} ± {} m/s",
         f(est.onset_speed_m_s),
         f(est.onset_uncertainty_m_s)
@@ -630,7 +630,7 @@ fn spring_cmd(a: SpringArgs) -> Result<()> {
     if a.json {
         return print_json(&record);
     }
-    println!(
+    outln!(
         "F(x) = {}",
         a.powers
             .iter()
@@ -639,14 +639,14 @@ fn spring_cmd(a: SpringArgs) -> Result<()> {
             .collect::<Vec<_>>()
             .join(" + ")
     );
-    println!(
+    outln!(
         "RMS residual {:.4e}, R^2 = {:.6}, {} points",
         fit.rms_residual,
         fit.r_squared,
         cols[0].len()
     );
     if let Some(fr) = &record.case_fragment {
-        println!("\n{fr}");
+        outln!("\n{fr}");
     }
     Ok(())
 }
@@ -681,20 +681,20 @@ fn decay_cmd(a: DecayArgs) -> Result<()> {
     if a.json {
         return print_json(&record);
     }
-    println!(
+    outln!(
         "Free decay {} ({} samples at {:.1} Hz): identified modes (ERA)",
         a.file.display(),
         r.t.len(),
         fs
     );
     for m in &record.modes {
-        println!(
+        outln!(
             "  {:8.4} Hz   zeta = {:.4}",
             m.frequency_hz, m.damping_ratio
         );
     }
     if let Some(fr) = &record.case_fragment {
-        println!("\n{fr}");
+        outln!("\n{fr}");
     }
     Ok(())
 }

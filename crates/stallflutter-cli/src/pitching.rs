@@ -183,14 +183,14 @@ pub fn run(a: PitchingArgs) -> Result<()> {
     if a.json {
         return print_json(&summary);
     }
-    println!(
+    outln!(
         "Pitching: M = {mach} (U = {:.3} m/s), k = {k}, alpha = {mean} + {amplitude} sin(phase) deg \
          about x/c = {}, {} aerodynamics",
         cycle.speed_m_s,
         a.axis,
         model.aero_kind().as_str()
     );
-    println!(
+    outln!(
         "  {} samples ({} steps) per cycle, {} cycles, last two differ by {:.2e} ({}), {:.3} s",
         cycle.steps_per_cycle,
         cycle.integration_steps_per_cycle,
@@ -203,21 +203,21 @@ pub fn run(a: PitchingArgs) -> Result<()> {
         },
         elapsed
     );
-    println!(
+    outln!(
         "  Cl   [{:.4}, {:.4}]  mean {:.4}\n  Cm   [{:.4}, {:.4}]  mean {:.4} (quarter chord)\n  Cd   max {:.4}  mean {:.4}\n  Cn   max {:.4}\n  pitch damping {:.4}",
         s.cl_min, s.cl_max, s.cl_mean, s.cm_min, s.cm_max, s.cm_mean, s.cd_max, s.cd_mean, s.cn_max,
         s.pitch_damping
     );
     if let Some(c) = cmp {
         let f = |v: Option<f64>| v.map(|x| format!("{x:.4}")).unwrap_or_else(|| "-".into());
-        println!(
+        outln!(
             "  vs measured: Cl_max {:.4} (measured {}), Cm_min {:.4} (measured {})",
             c.cl_max_model,
             f(c.cl_max_measured),
             c.cm_min_model,
             f(c.cm_min_measured)
         );
-        println!(
+        outln!(
             "  RMS error at equal phase: Cl {}  Cm {}  Cd {}  (against the phase series: Cl {}  Cm {})",
             f(c.cl_rms_error),
             f(c.cm_rms_error),
@@ -227,7 +227,7 @@ pub fn run(a: PitchingArgs) -> Result<()> {
         );
     }
     if let Some(dir) = &a.out {
-        println!(
+        outln!(
             "  wrote {}/cycle.csv, summary.json, loops.svg, loops.png",
             dir.display()
         );

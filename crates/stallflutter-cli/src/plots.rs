@@ -112,8 +112,11 @@ fn bounds(p: &Panel) -> (f64, f64, f64, f64) {
     if !x0.is_finite() {
         return (0.0, 1.0, 0.0, 1.0);
     }
+    // Ranges stay finite and resolvable: data spanning more than 1e300 are clamped (the
+    // figure is refused in `axes`), a span below 1e-9 of the magnitude is a flat line.
     let pad = |a: f64, b: f64| {
-        let d = if b > a {
+        let (a, b) = (a.max(-1e300), b.min(1e300));
+        let d = if b - a > 1e-9 * a.abs().max(b.abs()) {
             0.05 * (b - a)
         } else {
             0.5 * a.abs().max(1.0)
@@ -136,6 +139,17 @@ fn axes<'a, DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
+    let ok = |r: &std::ops::Range<f64>| {
+        r.start.is_finite()
+            && r.end.is_finite()
+            && (r.end - r.start).is_finite()
+            && r.end - r.start > 1e-12 * r.start.abs().max(r.end.abs())
+    };
+    if !(ok(&x) && ok(&y)) {
+        return Err(anyhow!(
+            "figure `{title}`: the data span no finite, resolvable axis range ({x:?} x {y:?})"
+        ));
+    }
     ChartBuilder::on(area)
         .caption(title, ("sans-serif", 18))
         .margin(12)

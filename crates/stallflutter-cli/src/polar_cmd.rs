@@ -131,11 +131,11 @@ pub fn run(a: PolarArgs) -> Result<()> {
     }
     let u = &r.ua;
     let d = |x: f64| x.to_degrees();
-    println!(
+    outln!(
         "{}: {} table(s), interpolation {:?}; table {} at Re = {} million",
         r.source, r.tables, r.interp, a.table, r.re_millions
     );
-    println!(
+    outln!(
         "UA coefficients{}:",
         if r.ua_defaulted.is_empty() {
             String::new()
@@ -143,22 +143,22 @@ pub fn run(a: PolarArgs) -> Result<()> {
             format!(" (computed/default: {})", r.ua_defaulted.join(", "))
         }
     );
-    println!(
+    outln!(
         "  alpha0 {:.3} deg  alpha1 {:.3} deg  alpha2 {:.3} deg  C_nalpha {:.4} /rad  Cn1 {:.4}  Cn2 {:.4}",
         d(u.alpha0), d(u.alpha1), d(u.alpha2), u.c_nalpha, u.cn1, u.cn2
     );
-    println!(
+    outln!(
         "  Cd0 {:.4}  Cm0 {:.4}  T_f0 {}  T_V0 {}  T_p {}  T_VL {}  St_sh {}  filtCutOff {}  UACutout {:.1} deg",
         u.cd0, u.cm0, u.t_f0, u.t_v0, u.t_p, u.t_vl, u.st_sh, u.filt_cutoff, d(u.ua_cutout)
     );
     let f = &r.fit;
-    println!(
+    outln!(
         "Classic Beddoes-Leishman fit (f inverted from the table, fitted over {:.1}..{:.1} deg):",
         f.range_deg[0], f.range_deg[1]
     );
-    println!("  alpha0 {:.3} deg  Cn_alpha {:.4} /rad  alpha1 {:.3} deg (above alpha0)  S1 {:.3} deg  S2 {:.3} deg  (rms f error {:.4})", f.alpha0_deg, f.cn_alpha_per_rad, f.alpha1_deg, f.s1_deg, f.s2_deg, f.f_rms_error);
-    println!("  Cn1 estimate {:.4} (table Cn at alpha0 + alpha1)  Cm0 {:.4}  K0 {:.4}  K1 {:.4}  K2 {:.4}", f.cn1_estimate, f.cm0, f.k[0], f.k[1], f.k[2]);
-    println!(
+    outln!("  alpha0 {:.3} deg  Cn_alpha {:.4} /rad  alpha1 {:.3} deg (above alpha0)  S1 {:.3} deg  S2 {:.3} deg  (rms f error {:.4})", f.alpha0_deg, f.cn_alpha_per_rad, f.alpha1_deg, f.s1_deg, f.s2_deg, f.f_rms_error);
+    outln!("  Cn1 estimate {:.4} (table Cn at alpha0 + alpha1)  Cm0 {:.4}  K0 {:.4}  K1 {:.4}  K2 {:.4}", f.cn1_estimate, f.cm0, f.k[0], f.k[1], f.k[2]);
+    outln!(
         "{:>9} {:>9} {:>9} {:>9} {:>9} {:>8} {:>8}",
         "alpha", "Cl", "Cd", "Cm", "Cn", "f_table", "f_fit"
     );
@@ -167,16 +167,16 @@ pub fn run(a: PolarArgs) -> Result<()> {
         .iter()
         .filter(|p| p.alpha_deg >= f.alpha0_deg - 20.0 && p.alpha_deg <= f.alpha0_deg + 30.0)
     {
-        println!(
+        outln!(
             "{:>9.2} {:>9.4} {:>9.4} {:>9.4} {:>9.4} {:>8.4} {:>8.4}",
             p.alpha_deg, p.cl, p.cd, p.cm, p.cn, p.f_table, p.f_fit
         );
     }
     for w in &r.warnings {
-        println!("warning: {w}");
+        outln!("warning: {w}");
     }
     if let Some(dir) = &a.out {
-        println!(
+        outln!(
             "wrote {}/polar.csv, polar.json, polar.svg, polar.png",
             dir.display()
         );

@@ -75,7 +75,7 @@ pub fn run(a: UaDriverArgs) -> Result<()> {
         None => format!("UnsteadyAero UAMod {} ({:?})", d.ua_mod, d.variant),
         Some(s) => format!("12-state bl, {s:?} separation"),
     };
-    println!(
+    outln!(
         "{}: {model}, {} rows, dt = {:.6} s, chord {} m, U = {} m/s",
         d.source,
         r.rows.len(),
@@ -90,18 +90,18 @@ pub fn run(a: UaDriverArgs) -> Result<()> {
                 .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
                     (a.min(*x), b.max(*x))
                 });
-            println!("  {ch:<3} min {lo:>9.5}  max {hi:>9.5}");
+            outln!("  {ch:<3} min {lo:>9.5}  max {hi:>9.5}");
         }
     }
     if let Some(diff) = diff {
-        println!("  max |ours - baseline| per channel:");
+        outln!("  max |ours - baseline| per channel:");
         for c in diff {
-            println!(
+            outln!(
                 "    {:<12} {:>11.3e}  (t = {:.4} s)",
                 c.channel, c.max_abs, c.at_time_s
             );
         }
     }
-    println!("  wrote {}", path.display());
+    outln!("  wrote {}", path.display());
     Ok(())
 }

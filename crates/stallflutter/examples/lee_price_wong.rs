@@ -18,13 +18,13 @@ fn main() -> Result<(), stallflutter::Error> {
         "/../../cases/lee-price-wong-1999.toml"
     );
     let text =
-        std::fs::read_to_string(path).map_err(|e| stallflutter::Error::Parse(e.to_string()))?;
+        std::fs::read_to_string(path).map_err(|e| stallflutter::Error::io(path.as_ref(), e))?;
     let case = Case::from_toml_str(&text)?;
     let model = Model::new(&case)?;
     let uf = model
         .flutter(0.0)?
         .reduced_velocity()
-        .ok_or_else(|| stallflutter::Error::Numerical("no flutter".into()))?;
+        .ok_or_else(|| stallflutter::Error::numerical("flutter search", "no flutter"))?;
     println!("linear flutter U* = {uf:.6} (Lee, Price & Wong: 6.2851)");
     let ratios = [0.95, 1.02, 1.05, 1.1, 1.2, 1.3, 1.5, 1.75, 1.9, 2.0, 2.1];
     let rows: Vec<_> = ratios
@@ -76,7 +76,7 @@ fn describing_function(case: &Case, v: f64) -> Result<Option<f64>, stallflutter:
         let m = Model::new(&c)?;
         m.flutter(0.0)?
             .reduced_velocity()
-            .ok_or_else(|| stallflutter::Error::Numerical("no flutter".into()))
+            .ok_or_else(|| stallflutter::Error::numerical("flutter search", "no flutter"))
     };
     if uf(0.0)? >= v {
         return Ok(None);

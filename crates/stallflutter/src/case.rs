@@ -6,6 +6,7 @@
 
 use crate::aero::beddoes_leishman::{AlphaRate, BlParams, TauVReset, VortexLift};
 use crate::error::{check_finite, check_positive};
+use crate::input::toml_error;
 use crate::structure::SpringLaw;
 use crate::{Error, Result};
 use serde::{Deserialize, Serialize};
@@ -16,6 +17,10 @@ pub const DOS_SANTOS_2017_TOML: &str = include_str!("../../../cases/dos-santos-2
 /// The NACA 0012 case at M = 0.3 of McAlister et al. (1982), NASA TM-84245
 /// (`cases/naca0012-m03.toml`): the default case of the prescribed-motion driver.
 pub const NACA0012_M03_TOML: &str = include_str!("../../../cases/naca0012-m03.toml");
+
+/// Plausible range of the mass ratio `m_a / (pi rho b²)` (the paper's case: 28; a
+/// hydrofoil: about 1; a heavy wind-tunnel model in air: 1e4).
+pub const MASS_RATIO_RANGE: (f64, f64) = (1e-2, 1e7);
 
 /// A complete case: structure, flow, aerodynamics, conventions and run settings.
 ///
@@ -126,6 +131,9 @@ pub struct SectionCase {
 impl SectionCase {
     /// Check the values; errors name the field as `section.<key>`.
     pub fn validate(&self) -> Result<()> {
+        for (path, v) in crate::finite::numbers(self) {
+            crate::bounds::check(&format!("section.{path}"), v)?;
+        }
         check_positive("section.chord_m", self.chord_m)?;
         check_positive("section.omega_alpha_rad_s", self.omega_alpha_rad_s)?;
         check_finite("section.a_h", self.a_h)?;
@@ -725,13 +733,8 @@ impl Case {
     /// Read a case file: parse, validate, and read its polar (`[aero.polar] file` relative to
     /// the case file's folder).
     pub fn from_toml_file(path: &std::path::Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|e| {
-            Error::invalid(
-                "case",
-                format!("cannot read case file {}: {e}", path.display()),
-            )
-        })?;
-        let mut case = Self::from_toml_str(&text)?;
+        let text = crate::input::read_text(path)?;
+        let mut case = Self::from_toml_named(&text, &path.display().to_string())?;
         let base = path.parent().unwrap_or(std::path::Path::new(""));
         crate::aero::polar_bl::load_polar(&mut case, Some(base))?;
         Ok(case)
@@ -739,7 +742,15 @@ impl Case {
 
     /// Parse and validate a case from TOML text.
     pub fn from_toml_str(text: &str) -> Result<Self> {
-        let case: Case = toml::from_str(text).map_err(|e| Error::Parse(e.to_string()))?;
+        Self::from_toml_named(text, "case")
+    }
+
+    /// As [`Case::from_toml_str`], parse errors naming `file`.
+    fn from_toml_named(text: &str, file: &str) -> Result<Self> {
+        let text = crate::input::strip_bom(text);
+        let value: toml::Table = toml::from_str(text).map_err(|e| toml_error(file, text, &e))?;
+        check_toml_shape(&value)?;
+        let case: Case = toml::from_str(text).map_err(|e| toml_error(file, text, &e))?;
         case.validate()?;
         Ok(case)
     }
@@ -751,6 +762,14 @@ impl Case {
 
     /// Check every value; the error names the field and the reason.
     pub fn validate(&self) -> Result<()> {
+        // Every number of the case against its plausibility bound (crate::bounds), before
+        // anything else looks at the values.
+        for (path, v) in crate::finite::numbers(self) {
+            crate::bounds::check(&path, v)?;
+        }
+        if let Some(sec) = &self.section {
+            sec.validate()?;
+        }
         let s = &self.structure;
         check_positive("structure.chord_m", s.chord_m)?;
         check_positive("structure.airfoil_mass_kg", s.airfoil_mass_kg)?;
@@ -797,6 +816,20 @@ impl Case {
         s.plunge_spring.validate("structure.plunge_spring")?;
         check_positive("flow.density_kg_m3", self.flow.density_kg_m3)?;
         check_positive("flow.speed_of_sound_m_s", self.flow.speed_of_sound_m_s)?;
+        let b = 0.5 * s.chord_m;
+        let mu = s.airfoil_mass_kg / (std::f64::consts::PI * self.flow.density_kg_m3 * b * b);
+        if !(MASS_RATIO_RANGE.0..=MASS_RATIO_RANGE.1).contains(&mu) {
+            return Err(Error::invalid(
+                "structure.airfoil_mass_kg",
+                format!(
+                    "the mass ratio m_a / (pi rho b^2) = {} is outside the plausible range \
+                     [{}, {}] (airfoil mass, density and chord together)",
+                    crate::error::num(mu),
+                    crate::error::num(MASS_RATIO_RANGE.0),
+                    crate::error::num(MASS_RATIO_RANGE.1)
+                ),
+            ));
+        }
         self.aero
             .beddoes_leishman
             .validate("aero.beddoes_leishman")?;
@@ -883,6 +916,97 @@ impl Case {
         }
         Ok(())
     }
+}
+
+/// Structural checks of a case file that serde's derive does not make: every section that
+/// is a table in the format must be a table (not an array read positionally), the damping
+/// matrix must be exactly 2 x 2, and a `law = "linear"` spring has no other keys.
+fn check_toml_shape(t: &toml::Table) -> Result<()> {
+    fn table<'a>(v: &'a toml::Value, field: &str) -> Result<&'a toml::Table> {
+        v.as_table().ok_or_else(|| {
+            Error::invalid(
+                field,
+                format!("must be a table ([{field}] with named keys), got {}", v.type_str()),
+            )
+        })
+    }
+    fn spring(t: &toml::Table, field: &str) -> Result<()> {
+        if let Some(v) = t.get(field.rsplit('.').next().unwrap_or(field)) {
+            let s = table(v, field)?;
+            if s.get("law").and_then(|l| l.as_str()) == Some("linear") {
+                if let Some(k) = s.keys().find(|k| *k != "law") {
+                    return Err(Error::invalid(
+                        &format!("{field}.{k}"),
+                        "unknown key: a `linear` spring has no parameters",
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+    for key in [
+        "structure",
+        "section",
+        "flow",
+        "aero",
+        "conventions",
+        "simulation",
+        "flutter",
+    ] {
+        if let Some(v) = t.get(key) {
+            table(v, key)?;
+        }
+    }
+    for key in ["structure", "section"] {
+        if let Some(s) = t.get(key).and_then(|v| v.as_table()) {
+            spring(s, &format!("{key}.pitch_spring"))?;
+            spring(s, &format!("{key}.plunge_spring"))?;
+        }
+    }
+    if let Some(d) = t
+        .get("structure")
+        .and_then(|v| v.as_table())
+        .and_then(|s| s.get("damping"))
+    {
+        let rows = d.as_array().filter(|r| r.len() == 2);
+        let ok = rows.is_some_and(|r| {
+            r.iter()
+                .all(|row| row.as_array().is_some_and(|c| c.len() == 2))
+        });
+        if !ok {
+            return Err(Error::invalid(
+                "structure.damping",
+                "must be a 2 x 2 matrix [[d11, d12], [d21, d22]]",
+            ));
+        }
+    }
+    if let Some(a) = t.get("aero").and_then(|v| v.as_table()) {
+        for k in ["beddoes_leishman", "polar"] {
+            if let Some(v) = a.get(k) {
+                table(v, &format!("aero.{k}"))?;
+            }
+        }
+        if let Some(bl) = a.get("beddoes_leishman").and_then(|v| v.as_table()) {
+            for (k, n) in [("a", 4), ("b", 5)] {
+                if let Some(v) = bl.get(k) {
+                    if v.as_array().map(|x| x.len()) != Some(n) {
+                        return Err(Error::invalid(
+                            &format!("aero.beddoes_leishman.{k}"),
+                            format!("must be an array of {n} numbers"),
+                        ));
+                    }
+                }
+            }
+        }
+    }
+    if let Some(v) = t
+        .get("simulation")
+        .and_then(|v| v.as_table())
+        .and_then(|s| s.get("initial"))
+    {
+        table(v, "simulation.initial")?;
+    }
+    Ok(())
 }
 
 #[cfg(test)]

@@ -691,14 +691,14 @@ pub fn run_pitching<A: AeroModel>(
             },
         );
         if let Err(stop) = res {
-            return Err(Error::Numerical(format!(
+            return Err(Error::numerical("prescribed motion", format!(
                 "non-finite aerodynamic state in cycle {} at phase {:.2} deg",
                 cycles + 1,
                 kin.phase(stop.t).to_degrees()
             )));
         }
         if sampled && cur.len() != nsteps + 1 {
-            return Err(Error::Numerical(format!(
+            return Err(Error::numerical("prescribed motion", format!(
                 "cycle {} has {} samples instead of {}",
                 cycles + 1,
                 cur.len(),
@@ -734,7 +734,7 @@ pub fn run_pitching<A: AeroModel>(
         let n = aero.n_states();
         st.advance_to(seconds, |x| x[..n].iter().all(|v| v.is_finite()), |_| {})
             .map_err(|_| {
-                Error::Numerical("non-finite aerodynamic state after the last cycle".into())
+                Error::numerical("prescribed motion", "non-finite aerodynamic state after the last cycle")
             })?;
     }
     let summary = summarize(&cur[..nsteps], motion);

@@ -1,8 +1,24 @@
-//! Errors of the library.
+//! Errors of the library: one structured variant per kind of failure, each with what a user
+//! needs to act on it (the field, the file and line, the procedure and its iteration count).
+//!
+//! [`Error::exit_code`] is the exit-code scheme of the command-line tool (documented in the
+//! README and `docs/reliability.md`): 2 for the user's input (bad values, files that do not
+//! parse, work budgets), 3 for a numerical procedure that failed on valid input, 4 for I/O
+//! failures (a file that cannot be read or written, a failed write to stdout), 130 for an
+//! interrupted run.
 
 use thiserror::Error;
 
-/// Every error the library reports. Messages name the offending field and the reason.
+/// Exit code of a user error: an invalid value, a malformed file, a work budget.
+pub const EXIT_USER: u8 = 2;
+/// Exit code of a numerical failure on valid input (no convergence, non-finite result).
+pub const EXIT_NUMERICAL: u8 = 3;
+/// Exit code of an I/O failure (reading or writing a file, writing to stdout).
+pub const EXIT_IO: u8 = 4;
+/// Exit code of a run interrupted by the user (Ctrl-C), as shells report SIGINT.
+pub const EXIT_INTERRUPTED: u8 = 130;
+
+/// Every error the library reports. Messages name the offending field, file or procedure.
 #[derive(Debug, Error)]
 pub enum Error {
     /// A case file or argument is invalid; `field` is the dotted path of the value.
@@ -13,12 +29,64 @@ pub enum Error {
         /// Why it is invalid.
         reason: String,
     },
-    /// The case file is not valid TOML or does not match the schema.
-    #[error("case file: {0}")]
-    Parse(String),
-    /// A numerical procedure failed (no convergence, non-finite result).
-    #[error("numerical failure: {0}")]
-    Numerical(String),
+    /// An input file (case, CSV, polar, driver file) does not parse.
+    #[error("{file}{}: {message}", line.map(|l| format!(", line {l}")).unwrap_or_default())]
+    Parse {
+        /// The file (or `case` for TOML text without a file).
+        file: String,
+        /// 1-based line of the error, where known.
+        line: Option<usize>,
+        /// What is wrong.
+        message: String,
+    },
+    /// The work of a command exceeds its budget (time steps, eigen-solves, samples); `field`
+    /// names the input to change.
+    #[error("work budget: `{field}`: {reason}")]
+    Budget {
+        /// The input that sets the work (e.g. `duration`, `flutter.speed_step_m_s`).
+        field: String,
+        /// The work requested, the budget, and what to change.
+        reason: String,
+    },
+    /// An iterative procedure reached its iteration cap without converging.
+    #[error("{procedure} did not converge in {iterations} iterations (residual {})", num(*residual))]
+    NoConvergence {
+        /// The procedure, e.g. `equilibrium Newton at U = 14 m/s`.
+        procedure: String,
+        /// Iterations done (the cap).
+        iterations: usize,
+        /// The last residual (its norm; infinity where it is not defined).
+        residual: f64,
+    },
+    /// A numerical procedure failed on valid input for another reason (a singular matrix,
+    /// a non-finite intermediate result).
+    #[error("numerical failure in {procedure}: {reason}")]
+    Numerical {
+        /// The procedure.
+        procedure: String,
+        /// What failed.
+        reason: String,
+    },
+    /// A file cannot be read or written.
+    #[error("{path}: {message}")]
+    Io {
+        /// The file or folder.
+        path: String,
+        /// What failed (the operating system's message or the limit exceeded).
+        message: String,
+    },
+    /// A result has a non-finite number where a finite one is required (refused rather than
+    /// written as `NaN`/`null`).
+    #[error("non-finite value of `{path}` in the {what}; refused")]
+    NonFinite {
+        /// The record (e.g. `simulation record`).
+        what: String,
+        /// Path of the value inside it, e.g. `modes[1].damping_ratio`.
+        path: String,
+    },
+    /// The run was interrupted (Ctrl-C / KeyboardInterrupt).
+    #[error("interrupted")]
+    Interrupted,
 }
 
 impl Error {
@@ -30,14 +98,105 @@ impl Error {
         }
     }
 
-    /// True if the error is the user's (bad input), as opposed to a numerical failure.
+    /// An [`Error::Budget`] for `field`.
+    pub fn budget(field: &str, reason: impl Into<String>) -> Self {
+        Error::Budget {
+            field: field.to_string(),
+            reason: reason.into(),
+        }
+    }
+
+    /// An [`Error::Numerical`] of `procedure`.
+    pub fn numerical(procedure: impl Into<String>, reason: impl Into<String>) -> Self {
+        Error::Numerical {
+            procedure: procedure.into(),
+            reason: reason.into(),
+        }
+    }
+
+    /// An [`Error::Parse`] of `file` without a line.
+    pub fn parse(file: impl Into<String>, message: impl Into<String>) -> Self {
+        Error::Parse {
+            file: file.into(),
+            line: None,
+            message: message.into(),
+        }
+    }
+
+    /// An [`Error::Io`] of `path`.
+    pub fn io(path: &std::path::Path, e: impl std::fmt::Display) -> Self {
+        Error::Io {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        }
+    }
+
+    /// True if the error is the user's (bad input, budget), as opposed to a numerical or I/O
+    /// failure.
     pub fn is_user_error(&self) -> bool {
-        matches!(self, Error::Invalid { .. } | Error::Parse(_))
+        matches!(
+            self,
+            Error::Invalid { .. } | Error::Parse { .. } | Error::Budget { .. }
+        )
+    }
+
+    /// The field the error is about, where there is one.
+    pub fn field(&self) -> Option<&str> {
+        match self {
+            Error::Invalid { field, .. } | Error::Budget { field, .. } => Some(field),
+            _ => None,
+        }
+    }
+
+    /// Exit code of the command-line tool for this error: [`EXIT_USER`], [`EXIT_NUMERICAL`],
+    /// [`EXIT_IO`] or [`EXIT_INTERRUPTED`].
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            Error::Invalid { .. } | Error::Parse { .. } | Error::Budget { .. } => EXIT_USER,
+            Error::NoConvergence { .. } | Error::Numerical { .. } | Error::NonFinite { .. } => {
+                EXIT_NUMERICAL
+            }
+            Error::Io { .. } => EXIT_IO,
+            Error::Interrupted => EXIT_INTERRUPTED,
+        }
     }
 }
 
 /// Result alias of the library.
 pub type Result<T> = std::result::Result<T, Error>;
+
+/// A number for messages: up to 6 significant digits, exponent form outside `[1e-4, 1e6)`
+/// (an extreme input is echoed as `1e308`, not with 309 digits).
+pub fn num(v: f64) -> String {
+    if !v.is_finite() {
+        return format!("{v}");
+    }
+    if v == 0.0 {
+        return "0".into();
+    }
+    let a = v.abs();
+    if (1e-4..1e6).contains(&a) {
+        let s = format!("{v:.prec$}", prec = (5 - a.log10().floor() as i32).max(0) as usize);
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            s
+        }
+    } else {
+        let s = format!("{v:.5e}");
+        match s.split_once('e') {
+            Some((m, e)) => {
+                let m = if m.contains('.') {
+                    m.trim_end_matches('0').trim_end_matches('.')
+                } else {
+                    m
+                };
+                format!("{m}e{e}")
+            }
+            None => s,
+        }
+    }
+}
 
 /// `v` must be finite.
 pub(crate) fn check_finite(field: &str, v: f64) -> Result<()> {
@@ -46,7 +205,7 @@ pub(crate) fn check_finite(field: &str, v: f64) -> Result<()> {
     } else {
         Err(Error::invalid(
             field,
-            format!("must be a finite number, got {v}"),
+            format!("must be a finite number, got {}", num(v)),
         ))
     }
 }
@@ -57,6 +216,45 @@ pub(crate) fn check_positive(field: &str, v: f64) -> Result<()> {
     if v > 0.0 {
         Ok(())
     } else {
-        Err(Error::invalid(field, format!("must be > 0, got {v}")))
+        Err(Error::invalid(field, format!("must be > 0, got {}", num(v))))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_in_messages_are_short() {
+        assert_eq!(num(1e308), "1e308");
+        assert_eq!(num(-5e-324), "-4.94066e-324");
+        assert_eq!(num(0.25), "0.25");
+        assert_eq!(num(14.0), "14");
+        assert_eq!(num(1.0 / 3.0), "0.333333");
+        assert_eq!(num(123456.7), "123457");
+        assert_eq!(num(f64::NAN), "NaN");
+        assert!(num(f64::MAX).len() < 16);
+    }
+
+    #[test]
+    fn exit_codes_by_kind() {
+        assert_eq!(Error::invalid("x", "y").exit_code(), 2);
+        assert_eq!(Error::budget("x", "y").exit_code(), 2);
+        assert_eq!(Error::parse("f", "y").exit_code(), 2);
+        assert_eq!(Error::numerical("p", "y").exit_code(), 3);
+        assert_eq!(Error::io(std::path::Path::new("f"), "y").exit_code(), 4);
+        let e = Error::NoConvergence {
+            procedure: "Newton".into(),
+            iterations: 50,
+            residual: 1e300,
+        };
+        assert_eq!(e.exit_code(), 3);
+        assert!(e.to_string().contains("50 iterations"), "{e}");
+        let e = Error::Parse {
+            file: "a.csv".into(),
+            line: Some(3),
+            message: "bad".into(),
+        };
+        assert_eq!(e.to_string(), "a.csv, line 3: bad");
     }
 }

@@ -29,12 +29,16 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod aero;
+pub mod bounds;
 pub mod budget;
 pub mod case;
 pub mod continuation;
 pub mod driver;
 pub mod error;
+pub mod finite;
+pub mod input;
 pub mod integrate;
+pub mod interrupt;
 pub mod measured;
 pub mod paper;
 pub mod records;

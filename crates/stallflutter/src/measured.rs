@@ -147,7 +147,7 @@ pub fn parse_records(
         .from_reader(text.as_bytes());
     let header = rdr
         .headers()
-        .map_err(|e| Error::Parse(format!("{source}: {e}")))?
+        .map_err(|e| Error::parse(source, e.to_string()))?
         .clone();
     let it = col(&header, &map.time, source)?;
     let ip = col(&header, &map.pitch, source)?;
@@ -177,7 +177,7 @@ pub fn parse_records(
     // speed bits -> (rows)
     let mut groups: Vec<(f64, Vec<[f64; 3]>, usize)> = Vec::new();
     for rec in rdr.records() {
-        let rec = rec.map_err(|e| Error::Parse(format!("{source}: {e}")))?;
+        let rec = rec.map_err(|e| Error::parse(source, e.to_string()))?;
         let get = |i: usize| {
             rec.get(i)
                 .and_then(|v| v.parse::<f64>().ok())
@@ -544,7 +544,7 @@ pub fn fit_spring(x: &[f64], f: &[f64], powers: &[u32]) -> Result<SpringFit> {
     let svd = a.clone().svd(true, true);
     let c = svd
         .solve(&b, 1e-12)
-        .map_err(|e| Error::Numerical(format!("spring fit: {e}")))?;
+        .map_err(|e| Error::numerical("spring fit (SVD)", e))?;
     let res: Vec<f64> = (0..x.len()).map(|i| f[i] - (a.row(i) * &c)[0]).collect();
     let mean = f.iter().sum::<f64>() / f.len() as f64;
     let ss_tot: f64 = f.iter().map(|v| (v - mean).powi(2)).sum();
@@ -615,9 +615,9 @@ pub fn identify_modes(
     let svd = h0.svd(true, true);
     let (u, vt) = (
         svd.u
-            .ok_or_else(|| Error::Numerical("ERA: SVD failed".into()))?,
+            .ok_or_else(|| Error::numerical("ERA (SVD)", "no left singular vectors"))?,
         svd.v_t
-            .ok_or_else(|| Error::Numerical("ERA: SVD failed".into()))?,
+            .ok_or_else(|| Error::numerical("ERA (SVD)", "no right singular vectors"))?,
     );
     let r = (2 * n_modes).min(svd.singular_values.len());
     let ur = u.columns(0, r);

@@ -769,7 +769,7 @@ fn figure_data(model: &Model, sim: &SimOptions, progress: &dyn Progress) -> Resu
         .collect();
     let woff = sims
         .pop()
-        .ok_or_else(|| Error::Numerical("no wind-off run".into()))?;
+        .ok_or_else(|| Error::numerical("paper figures", "no wind-off run"))?;
     let s142 = sims.swap_remove(n);
     Ok(FigureData {
         spectra_max_hz: 20.0,
@@ -1235,13 +1235,16 @@ pub fn readings(
             c.conventions = *conv;
             let model = Model::new(&c)?;
             let r = reproduce(&model, &settings, &NoProgress).map_err(|e| {
-                Error::Numerical(format!(
+                Error::numerical(
+                    "readings study",
+                    format!(
                     "reading {} / {} / {} / {}: {e}",
                     serde_name(&conv.plunge_length),
                     serde_name(&conv.plunge_stiffness),
                     serde_name(&conv.damping),
                     conv.pitch_spring_reference.as_str()
-                ))
+                ),
+                )
             })?;
             progress.tick();
             Ok(reading_row(&r.summary))

@@ -132,8 +132,8 @@ impl SpringLaw {
         match self {
             SpringLaw::Linear => Ok(()),
             SpringLaw::Polynomial { coefficients } => {
-                if coefficients.is_empty() {
-                    return bad("coefficients must not be empty".into());
+                if coefficients.is_empty() || coefficients.len() > 20 {
+                    return bad("must have 1 to 20 coefficients".into());
                 }
                 if let Some(i) = coefficients.iter().position(|c| !c.is_finite()) {
                     return bad(format!("coefficients[{i}] is not a finite number"));
@@ -166,8 +166,8 @@ impl SpringLaw {
                 Ok(())
             }
             SpringLaw::Tabulated { x, f } => {
-                if x.len() < 2 || x.len() != f.len() {
-                    return bad("x and f must have the same length, at least 2".into());
+                if x.len() < 2 || x.len() != f.len() || x.len() > 10_000 {
+                    return bad("x and f must have the same length, 2 to 10000".into());
                 }
                 if x.iter().chain(f.iter()).any(|v| !v.is_finite()) {
                     return bad("x and f must be finite numbers".into());

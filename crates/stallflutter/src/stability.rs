@@ -141,7 +141,7 @@ fn newton<A: AeroModel>(
         let j = jacobian(sys, &y, mode, Branch::AsWritten);
         let rhs = DVector::from_iterator(n, f[..n].iter().map(|v| -v));
         let dx = j.lu().solve(&rhs).ok_or_else(|| {
-            Error::Numerical("singular Jacobian in the equilibrium search".into())
+            Error::numerical("equilibrium Newton", "singular Jacobian")
         })?;
         let mut step = 1.0;
         loop {
@@ -164,10 +164,11 @@ fn newton<A: AeroModel>(
     if r < 1e-8 {
         Ok((y, 50))
     } else {
-        Err(Error::Numerical(format!(
-            "equilibrium search did not converge at U = {} m/s (residual {r:.3e})",
-            sys.speed
-        )))
+        Err(Error::NoConvergence {
+            procedure: format!("equilibrium Newton at U = {} m/s", crate::error::num(sys.speed)),
+            iterations: 50,
+            residual: r,
+        })
     }
 }
 
@@ -229,20 +230,20 @@ pub fn eigenvalues(j: &DMatrix<f64>) -> Result<Vec<Complex<f64>>> {
         .map(|(k, v)| ((k % j.nrows(), k / j.nrows()), v))
         .find(|(_, v)| !v.is_finite())
     {
-        return Err(Error::Numerical(format!(
-            "non-finite Jacobian entry ({r}, {c}) = {v}: no eigenvalues"
-        )));
+        return Err(Error::numerical(
+            "eigenvalues",
+            format!("non-finite Jacobian entry ({r}, {c}) = {v}"),
+        ));
     }
     let mut a = j.clone();
     balance(&mut a);
     let n = a.nrows();
     let schur =
         nalgebra::linalg::Schur::try_new(a, f64::EPSILON, SCHUR_ITERATIONS_PER_ROW * n.max(1))
-            .ok_or_else(|| {
-                Error::Numerical(format!(
-                    "the Schur iteration of a {n}x{n} Jacobian did not converge in {} iterations",
-                    SCHUR_ITERATIONS_PER_ROW * n.max(1)
-                ))
+            .ok_or_else(|| Error::NoConvergence {
+                procedure: format!("Schur iteration of a {n}x{n} Jacobian"),
+                iterations: SCHUR_ITERATIONS_PER_ROW * n.max(1),
+                residual: f64::INFINITY,
             })?;
     Ok(schur.complex_eigenvalues().iter().copied().collect())
 }
@@ -577,9 +578,11 @@ fn bisect_crossing<A: AeroModel>(
             g = eq;
         }
     }
-    Err(Error::Numerical(format!(
-        "flutter bisection did not reach {tol} m/s in 200 halvings of [{lo}, {hi}] m/s"
-    )))
+    Err(Error::NoConvergence {
+        procedure: format!("flutter bisection of [{lo}, {hi}] m/s to {tol} m/s"),
+        iterations: 200,
+        residual: b - a,
+    })
 }
 
 /// Lowest flutter speed of the systems `make(U)` (one per airspeed) within the sweep.

@@ -109,9 +109,7 @@ impl DriverFile {
     /// Read a driver file (old or current OpenFAST layout; lines are matched by the variable
     /// name that follows the value).
     pub fn from_file(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|e| {
-            Error::invalid("driver", format!("cannot read {}: {e}", path.display()))
-        })?;
+        let text = crate::input::read_text(path)?;
         let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
         let stem = path
             .file_stem()
@@ -364,8 +362,7 @@ fn sim1_input(d: &DriverFile, n: usize, dt: f64) -> UaInput {
 
 fn read_time_series(path: &Path) -> Result<Vec<(f64, UaInput)>> {
     let src = path.display().to_string();
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| Error::invalid("driver", format!("cannot read time series {src}: {e}")))?;
+    let text = crate::input::read_text(path)?;
     let mut rows = Vec::new();
     for (i, raw) in text.lines().enumerate().skip(8) {
         let t = raw.trim();
@@ -458,9 +455,10 @@ pub fn run(d: &DriverFile) -> Result<UaDriverRun> {
         r.push(*t);
         r.extend_from_slice(&y.values);
         if r.iter().any(|v| !v.is_finite()) {
-            return Err(Error::Numerical(format!(
-                "non-finite UnsteadyAero output at t = {t} s"
-            )));
+            return Err(Error::numerical(
+                "UnsteadyAero driver",
+                format!("non-finite output at t = {t} s"),
+            ));
         }
         rows.push(r);
     }
@@ -818,7 +816,7 @@ pub fn run_aero_model<A: crate::aero::AeroModel>(
             l.cm,
         ];
         if row.iter().any(|v| !v.is_finite()) {
-            return Err(Error::Numerical(format!("non-finite loads at t = {tk} s")));
+            return Err(Error::numerical("UnsteadyAero driver", format!("non-finite loads at t = {tk} s")));
         }
         rows.push(row);
     }

@@ -895,8 +895,7 @@ fn check_table(
 impl Polar {
     /// Read a polar file: AirfoilInfo (`.dat` or anything not ending in `.csv`) or CSV.
     pub fn from_file(path: &std::path::Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| Error::invalid("polar", format!("cannot read {}: {e}", path.display())))?;
+        let text = crate::input::read_text(path)?;
         let name = path.display().to_string();
         if path
             .extension()

@@ -264,9 +264,11 @@ impl PkSection {
             }
             k = k_new;
         }
-        Err(Error::Numerical(format!(
-            "p-k iteration did not converge at U = {u} m/s"
-        )))
+        Err(Error::NoConvergence {
+            procedure: format!("p-k iteration at U = {} m/s", crate::error::num(u)),
+            iterations: 500,
+            residual: f64::INFINITY,
+        })
     }
 
     /// Guesses for the two oscillatory modes at `u`: roots with `Im p > 0`, by frequency.
@@ -277,9 +279,10 @@ impl PkSection {
         let mut up: Vec<C64> = roots.iter().copied().filter(|r| r.im > 0.0).collect();
         up.sort_by(|x, y| x.im.total_cmp(&y.im));
         if up.len() < 2 {
-            return Err(Error::Numerical(format!(
-                "p-k: fewer than two oscillatory modes at the start of the sweep ({u} m/s)"
-            )));
+            return Err(Error::numerical(
+                "p-k method",
+                format!("fewer than two oscillatory modes at the start of the sweep ({} m/s)", crate::error::num(u)),
+            ));
         }
         up.iter().map(|&g| self.mode(u, g).map(|r| r.p)).collect()
     }
@@ -291,9 +294,7 @@ fn poly_roots4(coef: &[C64]) -> Result<[C64; 4]> {
     let n = 4;
     let lead = coef[n];
     if lead.norm() == 0.0 || !lead.norm().is_finite() {
-        return Err(Error::Numerical(
-            "p-k: degenerate characteristic polynomial".into(),
-        ));
+        return Err(Error::numerical("p-k method", "degenerate characteristic polynomial"));
     }
     let c: Vec<C64> = coef.iter().map(|v| v / lead).collect();
     let eval = |z: C64| {
@@ -339,7 +340,7 @@ fn poly_roots4(coef: &[C64]) -> Result<[C64; 4]> {
         }
     }
     if z.iter().any(|v| !v.re.is_finite() || !v.im.is_finite()) {
-        return Err(Error::Numerical("p-k: root finding failed".into()));
+        return Err(Error::numerical("p-k method", "root finding failed"));
     }
     Ok([z[0], z[1], z[2], z[3]])
 }

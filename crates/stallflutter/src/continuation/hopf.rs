@@ -117,7 +117,7 @@ pub(crate) fn locate(model: &Model, preset: f64, a: &EqPoint, b: &EqPoint) -> Re
     if let Some(e) = err {
         return Err(e);
     }
-    let u = root.map_err(|e| Error::Numerical(format!("Hopf point: Brent failed: {e:?}")))?;
+    let u = root.map_err(|e| Error::numerical("Hopf point (Brent)", format!("{e:?}")))?;
     let sys = model.system(u, preset)?;
     let (p, j) = eq_point(&sys, Some(&a.state))?;
     let eigvec = eigenvector(&j, Complex::new(p.growth, p.omega))?;
@@ -149,20 +149,16 @@ pub(crate) fn eigenvector(j: &DMatrix<f64>, lambda: Complex<f64>) -> Result<Vec<
     for _ in 0..4 {
         let w = lu
             .solve(&v)
-            .ok_or_else(|| Error::Numerical("Hopf eigenvector: singular matrix".into()))?;
+            .ok_or_else(|| Error::numerical("Hopf eigenvector", "singular matrix"))?;
         let nrm = w.iter().map(|c| c.norm_sqr()).sum::<f64>().sqrt();
         if !(nrm.is_finite() && nrm > 0.0) {
-            return Err(Error::Numerical(
-                "Hopf eigenvector: inverse iteration failed".into(),
-            ));
+            return Err(Error::numerical("Hopf eigenvector", "inverse iteration failed"));
         }
         v = w / Complex::new(nrm, 0.0);
     }
     let p = v[1];
     if p.norm() < 1e-12 {
-        return Err(Error::Numerical(
-            "Hopf eigenvector has no pitch component".into(),
-        ));
+        return Err(Error::numerical("Hopf eigenvector", "no pitch component"));
     }
     let s = Complex::new(0.0, -1.0) / p;
     Ok(v.iter().map(|c| c * s).collect())

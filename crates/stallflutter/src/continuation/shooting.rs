@@ -381,10 +381,10 @@ pub(crate) fn tangent(
     let t = a
         .lu()
         .solve(&rhs)
-        .ok_or_else(|| Error::Numerical("singular tangent system".into()))?;
+        .ok_or_else(|| Error::numerical("continuation tangent", "singular tangent system"))?;
     let nrm = wnorm(&t, w);
     if !(nrm.is_finite() && nrm > 0.0) {
-        return Err(Error::Numerical("degenerate tangent".into()));
+        return Err(Error::numerical("continuation tangent", "degenerate tangent"));
     }
     Ok(t / nrm)
 }
