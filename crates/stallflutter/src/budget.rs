@@ -3,18 +3,19 @@
 //! these through [`crate::Model`]).
 //!
 //! A time step of the default 16-state system costs about 0.5 µs, so [`MAX_STEPS_PER_RUN`]
-//! (1e8 steps) is about a minute of CPU for one simulation and [`MAX_STEPS_PER_COMMAND`]
-//! (2e10 steps) a few hours for a whole sweep or reproduction.
+//! (1e7 steps) is 5-10 s of CPU for one simulation and [`MAX_STEPS_PER_COMMAND`]
+//! (1e9 steps) about 10 minutes of CPU for a whole sweep or reproduction.
 
 use crate::integrate::SimOptions;
+use crate::error::num;
 use crate::{Error, Result};
 
 /// Largest number of time steps of one simulation.
-pub const MAX_STEPS_PER_RUN: f64 = 1e8;
+pub const MAX_STEPS_PER_RUN: f64 = 1e7;
 
 /// Largest total number of time steps of one command (a sweep, a reproduction, the readings
 /// study).
-pub const MAX_STEPS_PER_COMMAND: f64 = 2e10;
+pub const MAX_STEPS_PER_COMMAND: f64 = 1e9;
 
 /// `base` with the duration and time step replaced where given, validated: both finite and
 /// `> 0`, `dt <= duration`, at most [`MAX_STEPS_PER_RUN`] steps. Errors name `duration` or
@@ -28,9 +29,21 @@ pub fn run_options(base: SimOptions, duration: Option<f64>, dt: Option<f64>) -> 
     if let Some(h) = dt {
         opt.dt = h;
     }
+    if let Some(d) = duration {
+        crate::bounds::check("duration", d)?;
+    }
+    if let Some(h) = dt {
+        crate::bounds::check("dt", h)?;
+    }
     match check_run(&opt) {
         Err(Error::Invalid { field, reason }) if field == "dt" && dt.is_none() => {
             Err(Error::Invalid {
+                field: "duration".into(),
+                reason,
+            })
+        }
+        Err(Error::Budget { field, reason }) if field != "duration" && dt.is_none() => {
+            Err(Error::Budget {
                 field: "duration".into(),
                 reason,
             })
@@ -44,13 +57,13 @@ pub fn check_run(opt: &SimOptions) -> Result<()> {
     if !(opt.duration.is_finite() && opt.duration > 0.0) {
         return Err(Error::invalid(
             "duration",
-            format!("must be a finite number > 0 s, got {}", opt.duration),
+            format!("must be a finite number > 0 s, got {}", num(opt.duration)),
         ));
     }
     if !(opt.dt.is_finite() && opt.dt > 0.0) {
         return Err(Error::invalid(
             "dt",
-            format!("must be a finite number > 0 s, got {}", opt.dt),
+            format!("must be a finite number > 0 s, got {}", num(opt.dt)),
         ));
     }
     if opt.dt > opt.duration {
@@ -58,31 +71,36 @@ pub fn check_run(opt: &SimOptions) -> Result<()> {
             "dt",
             format!(
                 "the time step ({} s) must not exceed the duration ({} s)",
-                opt.dt, opt.duration
+                num(opt.dt),
+                num(opt.duration)
             ),
         ));
     }
     if !(opt.sample_dt.is_finite() && opt.sample_dt > 0.0) {
         return Err(Error::invalid(
             "sample_dt",
-            format!("must be a finite number > 0 s, got {}", opt.sample_dt),
+            format!("must be a finite number > 0 s, got {}", num(opt.sample_dt)),
         ));
     }
     if opt.duration / opt.sample_dt > MAX_STEPS_PER_RUN {
-        return Err(Error::invalid(
+        return Err(Error::budget(
             "sample_dt",
             format!(
-                "{} s at sample_dt = {} s is more than {MAX_STEPS_PER_RUN:e} samples per run",
-                opt.duration, opt.sample_dt
+                "{} s at sample_dt = {} s is more than {MAX_STEPS_PER_RUN:e} samples per run; \
+                 increase sample_dt or shorten the duration",
+                num(opt.duration),
+                num(opt.sample_dt)
             ),
         ));
     }
     if opt.duration / opt.dt > MAX_STEPS_PER_RUN {
-        return Err(Error::invalid(
+        return Err(Error::budget(
             "duration",
             format!(
-                "{} s at dt = {} s is more than {MAX_STEPS_PER_RUN:e} steps per run",
-                opt.duration, opt.dt
+                "{} s at dt = {} s is more than {MAX_STEPS_PER_RUN:e} steps per run; \
+                 shorten the duration or increase dt",
+                num(opt.duration),
+                num(opt.dt)
             ),
         ));
     }
@@ -95,13 +113,14 @@ pub fn check_command(what: &str, runs: usize, opt: &SimOptions) -> Result<()> {
     check_run(opt)?;
     let steps = runs as f64 * opt.duration / opt.dt;
     if steps > MAX_STEPS_PER_COMMAND {
-        return Err(Error::invalid(
+        return Err(Error::budget(
             "duration",
             format!(
                 "{what}: {runs} runs of {} s at dt = {} s are {steps:.3e} time steps, more than \
                  the budget of {MAX_STEPS_PER_COMMAND:e}; use fewer airspeeds or presets, or a \
                  shorter duration",
-                opt.duration, opt.dt
+                num(opt.duration),
+                num(opt.dt)
             ),
         ));
     }

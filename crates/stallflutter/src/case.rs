@@ -868,20 +868,28 @@ impl Case {
                 "must not exceed simulation.duration_s",
             ));
         }
-        if sim.duration_s / sim.dt_s > 1e8 {
-            return Err(Error::invalid(
-                "simulation.dt_s",
-                "more than 1e8 steps requested; increase dt_s or reduce duration_s",
-            ));
-        }
         let sample_dt = sim.sample_dt_s.unwrap_or(sim.dt_s);
-        check_positive("simulation.sample_dt_s", sample_dt)?;
-        if sim.duration_s / sample_dt > 1e8 {
-            return Err(Error::invalid(
-                "simulation.sample_dt_s",
-                "more than 1e8 samples requested; increase sample_dt_s or reduce duration_s",
-            ));
-        }
+        // The run's work budget (crate::budget), with the case's field names.
+        crate::budget::check_run(&crate::integrate::SimOptions {
+            duration: sim.duration_s,
+            dt: sim.dt_s,
+            sample_dt,
+            ..Default::default()
+        })
+        .map_err(|e| match e {
+            Error::Budget { field, reason } => Error::Budget {
+                field: match field.as_str() {
+                    "sample_dt" => "simulation.sample_dt_s".into(),
+                    _ => "simulation.duration_s".into(),
+                },
+                reason,
+            },
+            Error::Invalid { field, reason } => Error::Invalid {
+                field: format!("simulation.{field}_s"),
+                reason,
+            },
+            e => e,
+        })?;
         if sim.output_every == 0 {
             return Err(Error::invalid("simulation.output_every", "must be >= 1"));
         }

@@ -315,8 +315,100 @@ impl Model {
     /// Time simulation at `speed` (m/s) and `preset_deg` (deg).
     pub fn simulate(&self, speed: f64, preset_deg: f64, opt: &SimOptions) -> Result<Simulation> {
         budget::check_run(opt)?;
+        self.check_resolution(speed, opt)?;
+        interrupt::check()?;
         let sys = self.system(speed, preset_deg)?;
         Ok(integrate::simulate(&sys, opt))
+    }
+
+    /// The largest time step (s) the model resolves at airspeed `speed` (m/s), and the time
+    /// constant that sets it (`docs/reliability.md`, "Time-step bound"):
+    ///
+    /// - the structure: a twentieth of the shortest in-vacuo period, `2 pi / (20 w_max)`;
+    /// - the 12-state BL model: `0.6 T_p b / U`, 0.6 of its fastest nonlinear lag (the
+    ///   leading-edge pressure lag `T_p`, in semichords, made dimensional at `U`). The
+    ///   convergence study of `docs/model.md` admits 8 ms at 15.5–17 m/s on the paper's case
+    ///   (`0.6 T_p b/U` = 7.5–8.2 ms) and fails at 16 ms; 10 ms at 14 m/s (bound 9.1 ms)
+    ///   gives a wrong class.
+    ///
+    /// The discrete-time UnsteadyAero models step on their own grid and only get the
+    /// structural bound.
+    pub fn max_time_step(&self, speed: f64) -> (f64, String) {
+        let s = &self.case.structure;
+        let w = s.pitch_frequency_rad_s.max(s.plunge_frequency_rad_s);
+        let mut best = (
+            2.0 * std::f64::consts::PI / (20.0 * w),
+            format!(
+                "a twentieth of the shortest structural period 2 pi / w = {} s",
+                error::num(2.0 * std::f64::consts::PI / w)
+            ),
+        );
+        if self.kind == AeroKind::Bl {
+            let tp = self.case.aero.beddoes_leishman.tp;
+            let b = 0.5 * s.chord_m;
+            let h = 0.6 * tp * b / speed;
+            if h < best.0 {
+                best = (
+                    h,
+                    format!(
+                        "0.6 T_p b / U: 0.6 of the leading-edge pressure lag T_p = {} semichords \
+                         at U = {} m/s",
+                        error::num(tp),
+                        error::num(speed)
+                    ),
+                );
+            }
+        }
+        best
+    }
+
+    /// Refuse a time step or output interval the model cannot resolve at `speed`
+    /// ([`Model::max_time_step`]), and a summary window with fewer than 100 samples.
+    pub fn check_resolution(&self, speed: f64, opt: &SimOptions) -> Result<()> {
+        let (h, why) = self.max_time_step(speed);
+        if opt.dt > h {
+            return Err(Error::invalid(
+                "dt",
+                format!(
+                    "{} s is larger than the largest step the model resolves here, {} s ({why}); \
+                     use a step <= {} s",
+                    error::num(opt.dt),
+                    error::num(h),
+                    error::num(h)
+                ),
+            ));
+        }
+        let w = self
+            .case
+            .structure
+            .pitch_frequency_rad_s
+            .max(self.case.structure.plunge_frequency_rad_s);
+        let period = 2.0 * std::f64::consts::PI / w;
+        if opt.sample_dt > period / 20.0 {
+            return Err(Error::invalid(
+                "sample_dt",
+                format!(
+                    "{} s leaves fewer than 20 samples per structural period ({} s)",
+                    error::num(opt.sample_dt),
+                    error::num(period)
+                ),
+            ));
+        }
+        let n = opt.duration * opt.settle_fraction / opt.sample_dt;
+        if n < 100.0 {
+            return Err(Error::invalid(
+                "duration",
+                format!(
+                    "the summary window ({} s x settle fraction {}) holds only {} samples at \
+                     sample_dt = {} s; at least 100 are needed",
+                    error::num(opt.duration),
+                    error::num(opt.settle_fraction),
+                    n.floor(),
+                    error::num(opt.sample_dt)
+                ),
+            ));
+        }
+        Ok(())
     }
 
     /// The flat summary record of a simulation run by this model.
