@@ -76,11 +76,12 @@ impl PyCase {
     #[staticmethod]
     fn from_toml(py: Python<'_>, path: PathBuf) -> PyResult<Self> {
         let shown = path.display().to_string();
-        let text = std::fs::read_to_string(&path).map_err(|e| match e.kind() {
-            std::io::ErrorKind::InvalidData => {
-                schema_err(py, format!("{shown}: case file is not valid UTF-8"), None)
-            }
-            _ => os_error(py, &e, &shown),
+        // The OSError Python's open() would raise, then the library's reader (size limit,
+        // UTF-8, byte-order mark).
+        std::fs::File::open(&path).map_err(|e| os_error(py, &e, &shown))?;
+        let text = stallflutter::input::read_text(&path).map_err(|e| match e {
+            Error::Parse { message, .. } => schema_err(py, format!("{shown}: {message}"), None),
+            e => case_err(py, e),
         })?;
         let mut case =
             Case::from_toml_str(&text).map_err(|e| case_err_prefixed(py, e, Some(&shown)))?;
@@ -177,7 +178,7 @@ impl PyCase {
     ) -> PyResult<Bound<'py, PyAny>> {
         let m = model(py, &self.inner, aero)?;
         let p = preset(&self.inner, preset_deg);
-        let report = py.detach(|| m.flutter(p)).map_err(|e| run_err(py, e))?;
+        let report = crate::errors::interruptible(py, || m.flutter(p)).map_err(|e| run_err(py, e))?;
         to_py(py, &report.record())
     }
 
@@ -227,8 +228,7 @@ impl PyCase {
         let opt = m
             .run_options(duration_s, dt_s)
             .map_err(|e| run_err(py, e))?;
-        let (sim, record) = py
-            .detach(|| {
+        let (sim, record) = crate::errors::interruptible(py, || {
                 let sim = m.simulate(speed, p, &opt)?;
                 let record = m.simulation_record(speed, p, &opt, &sim);
                 Ok::<_, Error>((sim, record))
@@ -267,8 +267,7 @@ impl PyCase {
         let m = model(py, &self.inner, aero)?;
         let speed = airspeed(py, &m, speed_m_s, reduced_velocity)?;
         let p = preset(&self.inner, preset_deg);
-        let st = py
-            .detach(|| m.stability(speed, p))
+        let st = crate::errors::interruptible(py, || m.stability(speed, p))
             .map_err(|e| run_err(py, e))?;
         to_py(py, &st)
     }

@@ -8,9 +8,11 @@ use stallflutter::{AeroKind, Case, Model};
 
 /// A library record as a Python object, through the same `serde_json` serialization as the
 /// CLI's `--json` output, parsed with Python's `json.loads`: floats are identical to the
-/// CLI's to the last digit, `None` stands where the CLI prints `null` (absent values and
-/// non-finite floats alike), and arrays become lists.
+/// CLI's to the last digit, `None` stands where the CLI prints `null` (absent values only: a
+/// record with a non-finite number is refused with `NumericalError`, as by the CLI), and
+/// arrays become lists.
 pub(crate) fn to_py<'py, T: Serialize>(py: Python<'py>, value: &T) -> PyResult<Bound<'py, PyAny>> {
+    stallflutter::finite::check_record("result", value).map_err(|e| run_err(py, e))?;
     let text = serde_json::to_string(value).map_err(|e| {
         pyo3::exceptions::PyRuntimeError::new_err(format!("serializing a result: {e}"))
     })?;

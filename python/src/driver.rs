@@ -64,13 +64,12 @@ fn pick(
 /// as the CLI's `--compare PATH: ...`.
 fn read_frame(py: Python<'_>, path: &Path) -> PyResult<MeasuredFrame> {
     let shown = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| match e.kind() {
-        std::io::ErrorKind::InvalidData => run_err_prefixed(
-            py,
-            Error::invalid("compare", "the file is not valid UTF-8 text"),
-            Some(&shown),
-        ),
-        _ => os_error(py, &e, &shown),
+    std::fs::File::open(path).map_err(|e| os_error(py, &e, &shown))?;
+    let text = stallflutter::input::read_text(path).map_err(|e| match e {
+        Error::Parse { message, .. } => {
+            run_err_prefixed(py, Error::invalid("compare", message), Some(&shown))
+        }
+        e => run_err(py, e),
     })?;
     MeasuredFrame::parse(&text).map_err(|e| run_err_prefixed(py, e, Some(&shown)))
 }
@@ -118,8 +117,7 @@ pub(crate) fn run(py: Python<'_>, case: &Case, a: PitchingArgs<'_>) -> PyResult<
     };
     // Range checks (mach in (0, 0.7), finite motion, k in (0, 2], ...) are the library's and
     // happen before the run starts.
-    let (cycle, record) = py
-        .detach(|| m.pitching_record(mach, &motion, &opt, frame.as_ref()))
+    let (cycle, record) = crate::errors::interruptible(py, || m.pitching_record(mach, &motion, &opt, frame.as_ref()))
         .map_err(|e| run_err(py, e))?;
     PyPitching::new(py, cycle, to_py(py, &record)?)
 }

@@ -57,8 +57,21 @@ fn with_field(py: Python<'_>, err: PyErr, field: Option<&str>) -> PyErr {
 }
 
 fn field_of(e: &Error) -> Option<&str> {
+    e.field()
+}
+
+/// The exception of the error kinds that are the same for cases and runs: numerical
+/// failures are `NumericalError`, I/O failures `OSError`, an interruption
+/// `KeyboardInterrupt`; `None` for the input kinds.
+fn common_err(e: &Error, msg: &str) -> Option<PyErr> {
     match e {
-        Error::Invalid { field, .. } => Some(field.as_str()),
+        Error::NoConvergence { .. } | Error::Numerical { .. } | Error::NonFinite { .. } => {
+            Some(NumericalError::new_err(msg.to_string()))
+        }
+        Error::Io { .. } => Some(pyo3::exceptions::PyOSError::new_err(msg.to_string())),
+        Error::Interrupted => Some(pyo3::exceptions::PyKeyboardInterrupt::new_err(
+            msg.to_string(),
+        )),
         _ => None,
     }
 }
@@ -75,10 +88,7 @@ pub(crate) fn case_err_prefixed(py: Python<'_>, e: Error, prefix: Option<&str>) 
         Some(p) => format!("{p}: {e}"),
         None => e.to_string(),
     };
-    let err = match e {
-        Error::Numerical(_) => NumericalError::new_err(msg),
-        _ => CaseError::new_err(msg),
-    };
+    let err = common_err(&e, &msg).unwrap_or_else(|| CaseError::new_err(msg));
     with_field(py, err, field_of(&e))
 }
 
@@ -101,10 +111,12 @@ pub(crate) fn run_err_prefixed(py: Python<'_>, e: Error, prefix: Option<&str>) -
         Some(p) => format!("{p}: {e}"),
         None => e.to_string(),
     };
-    let err = match e {
-        Error::Invalid { .. } => ArgumentError::new_err(msg),
-        Error::Parse(_) => CaseError::new_err(msg),
-        Error::Numerical(_) => NumericalError::new_err(msg),
+    let err = match common_err(&e, &msg) {
+        Some(err) => err,
+        None => match e {
+            Error::Parse { .. } => CaseError::new_err(msg),
+            _ => ArgumentError::new_err(msg),
+        },
     };
     with_field(py, err, field_of(&e))
 }
@@ -132,4 +144,37 @@ pub(crate) fn os_error(py: Python<'_>, e: &std::io::Error, path: &str) -> PyErr 
         // OSError picks the subclass (IsADirectoryError, PermissionError, ...) from errno.
         _ => pyo3::exceptions::PyOSError::new_err(args),
     }
+}
+
+/// Run `f` without the GIL on a worker thread while the calling thread watches for Ctrl-C:
+/// every 20 ms it takes the GIL and runs Python's signal handlers; on KeyboardInterrupt it
+/// asks the library to stop ([`stallflutter::interrupt::request`]; long computations poll it
+/// at least every few milliseconds), waits for the worker and returns
+/// [`Error::Interrupted`] (raised as `KeyboardInterrupt` by [`run_err`]).
+pub(crate) fn interruptible<T, F>(py: Python<'_>, f: F) -> Result<T, Error>
+where
+    T: Send,
+    F: FnOnce() -> Result<T, Error> + Send,
+{
+    stallflutter::interrupt::reset();
+    std::thread::scope(|s| {
+        let worker = s.spawn(f);
+        loop {
+            if worker.is_finished() {
+                break;
+            }
+            py.detach(|| std::thread::sleep(std::time::Duration::from_millis(20)));
+            if py.check_signals().is_err() {
+                stallflutter::interrupt::request();
+                let _ = py.detach(|| worker.join());
+                stallflutter::interrupt::reset();
+                return Err(Error::Interrupted);
+            }
+        }
+        match py.detach(|| worker.join()) {
+            Ok(r) => r,
+            // A panic is a bug; re-raise it on this thread as pyo3 would.
+            Err(p) => std::panic::resume_unwind(p),
+        }
+    })
 }

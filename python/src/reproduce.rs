@@ -94,8 +94,7 @@ pub(crate) fn run(
 ) -> PyResult<PyReproduction> {
     let settings = settings_from(py, kwargs)?;
     let model = Model::new(case).map_err(|e| case_err(py, e))?;
-    let rep = py
-        .detach(|| model.reproduce(&settings, &NoProgress))
+    let rep = crate::errors::interruptible(py, || model.reproduce(&settings, &NoProgress))
         .map_err(|e| run_err(py, e))?;
     PyReproduction::new(py, &rep)
 }
@@ -108,8 +107,7 @@ pub(crate) fn readings<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     let settings = settings_from(py, kwargs)?;
     case.validate().map_err(|e| case_err(py, e))?;
-    let study = py
-        .detach(|| stallflutter::paper::readings(case, &settings, &NoProgress))
+    let study = crate::errors::interruptible(py, || stallflutter::paper::readings(case, &settings, &NoProgress))
         .map_err(|e| run_err(py, e))?;
     to_py(py, &study)
 }

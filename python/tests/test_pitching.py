@@ -103,11 +103,12 @@ def test_case_file_and_its_aero_model_equal_cli(cli_json, tmp_path):
     assert_identical(sf.pitching(0.2, 0.05, 2.0, 3.0, aero=None, case=case).summary, cli)
 
 
-def test_zero_amplitude_damping_is_none_like_the_cli_null(cli_json):
+def test_zero_amplitude_damping_is_omitted_like_the_cli(cli_json):
     cli = cli_json("pitching", "--mach", "0.3", "--k", "0.1", "--mean", "5", "--amplitude", "0")
     py = sf.pitching(0.3, 0.1, 5.0, 0.0)
     assert_identical(py.summary, cli)
-    assert py.summary["summary"]["pitch_damping"] is None
+    # Undefined at zero amplitude: omitted, never NaN or null.
+    assert "pitch_damping" not in py.summary["summary"]
 
 
 def test_compare_equals_cli(cli_json, frames):

@@ -204,9 +204,11 @@ pub fn run(a: PitchingArgs) -> Result<()> {
         elapsed
     );
     outln!(
-        "  Cl   [{:.4}, {:.4}]  mean {:.4}\n  Cm   [{:.4}, {:.4}]  mean {:.4} (quarter chord)\n  Cd   max {:.4}  mean {:.4}\n  Cn   max {:.4}\n  pitch damping {:.4}",
+        "  Cl   [{:.4}, {:.4}]  mean {:.4}\n  Cm   [{:.4}, {:.4}]  mean {:.4} (quarter chord)\n  Cd   max {:.4}  mean {:.4}\n  Cn   max {:.4}\n  pitch damping {}",
         s.cl_min, s.cl_max, s.cl_mean, s.cm_min, s.cm_max, s.cm_mean, s.cd_max, s.cd_mean, s.cn_max,
         s.pitch_damping
+            .map(|d| format!("{d:.4}"))
+            .unwrap_or_else(|| "- (undefined at zero amplitude)".into())
     );
     if let Some(c) = cmp {
         let f = |v: Option<f64>| v.map(|x| format!("{x:.4}")).unwrap_or_else(|| "-".into());

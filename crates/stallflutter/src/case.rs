@@ -22,6 +22,10 @@ pub const NACA0012_M03_TOML: &str = include_str!("../../../cases/naca0012-m03.to
 /// hydrofoil: about 1; a heavy wind-tunnel model in air: 1e4).
 pub const MASS_RATIO_RANGE: (f64, f64) = (1e-2, 1e7);
 
+/// Largest number of airspeed steps of the flutter search (each an eigenvalue solve of the
+/// Jacobian, about 20 µs: 1e5 steps are about 2 s).
+pub const MAX_FLUTTER_STEPS: f64 = 1e5;
+
 /// A complete case: structure, flow, aerodynamics, conventions and run settings.
 ///
 /// The structure is given either dimensionally (`[structure]`) or in the classic
@@ -910,6 +914,20 @@ impl Case {
         check_positive("flutter.tolerance_m_s", f.tolerance_m_s)?;
         check_positive("flutter.kink_tolerance_m_s", f.kink_tolerance_m_s)?;
         check_finite("flutter.speed_max_m_s", f.speed_max_m_s)?;
+        let steps = (f.speed_max_m_s - f.speed_min_m_s) / f.speed_step_m_s;
+        if steps > MAX_FLUTTER_STEPS {
+            return Err(Error::budget(
+                "flutter.speed_step_m_s",
+                format!(
+                    "{} search steps from {} to {} m/s (each an eigenvalue solve) are more \
+                     than the budget of {}; increase speed_step_m_s",
+                    crate::error::num(steps.floor()),
+                    crate::error::num(f.speed_min_m_s),
+                    crate::error::num(f.speed_max_m_s),
+                    crate::error::num(MAX_FLUTTER_STEPS)
+                ),
+            ));
+        }
         if f.speed_max_m_s <= f.speed_min_m_s {
             return Err(Error::invalid(
                 "flutter.speed_max_m_s",

@@ -362,8 +362,10 @@ pub struct CycleSummary {
     pub cm_mean: f64,
     /// Aerodynamic damping of the pitch motion about the axis,
     /// `-(1 / (pi theta_1^2)) * integral Cm_axis d(theta)` over the cycle (theta in rad),
-    /// positive = the flow takes energy from the motion; `NaN` for zero amplitude.
-    pub pitch_damping: f64,
+    /// positive = the flow takes energy from the motion; absent (omitted from the JSON) for
+    /// zero amplitude, where it is undefined.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pitch_damping: Option<f64>,
 }
 
 /// A converged pitching cycle.
@@ -777,11 +779,7 @@ fn summarize(s: &[CycleSample], motion: &PitchingMotion) -> CycleSummary {
         cl_mean: mean(|v| v.cl),
         cd_mean: mean(|v| v.cd),
         cm_mean: mean(|v| v.cm),
-        pitch_damping: if th1 > 0.0 {
-            -work / (PI * th1 * th1)
-        } else {
-            f64::NAN
-        },
+        pitch_damping: (th1 > 0.0).then(|| -work / (PI * th1 * th1)),
     }
 }
 

@@ -295,6 +295,7 @@ impl ser::SerializeStructVariant for &mut Walker {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use serde::Serialize;
     use std::collections::BTreeMap;
 
     #[derive(Serialize)]

@@ -1386,7 +1386,9 @@ pub fn simulate_from<A: AeroModel>(
     let (max_pitch, max_plunge) = (opt.max_pitch, opt.max_plunge);
     let result = it.advance_to(
         t_end,
-        |y| y[1].abs() <= max_pitch && y[0].abs() <= max_plunge,
+        // An interruption (crate::interrupt) ends the run like a divergence; the caller
+        // turns it into Error::Interrupted.
+        |y| y[1].abs() <= max_pitch && y[0].abs() <= max_plunge && !crate::interrupt::requested(),
         |seg| rec.segment(seg),
     );
     let diverged = result.is_err();

@@ -140,17 +140,16 @@ impl Model {
     }
 
     fn check_speed(&self, speed: f64) -> Result<()> {
-        if !(speed.is_finite() && speed > 0.0) {
-            return Err(Error::invalid(
-                "speed",
-                format!("airspeed must be > 0 m/s, got {speed}"),
-            ));
-        }
+        bounds::check("speed", speed)?;
         let a = self.case.flow.speed_of_sound_m_s;
         if speed >= 0.7 * a {
             return Err(Error::invalid(
                 "speed",
-                format!("airspeed {speed} m/s is above Mach 0.7 (speed of sound {a} m/s)"),
+                format!(
+                    "airspeed {} m/s is above Mach 0.7 (speed of sound {} m/s)",
+                    error::num(speed),
+                    error::num(a)
+                ),
             ));
         }
         Ok(())
@@ -318,7 +317,9 @@ impl Model {
         self.check_resolution(speed, opt)?;
         interrupt::check()?;
         let sys = self.system(speed, preset_deg)?;
-        Ok(integrate::simulate(&sys, opt))
+        let sim = integrate::simulate(&sys, opt);
+        interrupt::check()?;
+        Ok(sim)
     }
 
     /// The largest time step (s) the model resolves at airspeed `speed` (m/s), and the time
@@ -496,6 +497,9 @@ impl Model {
             }
             self.check_speed(u)?;
         }
+        if let Some(&u) = opt.speeds.iter().max_by(|a, b| a.total_cmp(b)) {
+            self.check_resolution(u, &opt.sim)?;
+        }
         for &p in &opt.presets {
             check_preset(p)?;
         }
@@ -577,14 +581,7 @@ impl Model {
 
 /// A preset (deg) must be finite and within (-90, 90) deg.
 fn check_preset(preset_deg: f64) -> Result<()> {
-    if preset_deg.is_finite() && preset_deg.abs() < 90.0 {
-        Ok(())
-    } else {
-        Err(Error::invalid(
-            "preset",
-            format!("preset must be within (-90, 90) deg, got {preset_deg}"),
-        ))
-    }
+    bounds::check("preset", preset_deg)
 }
 
 /// The time-domain aerodynamic model families.

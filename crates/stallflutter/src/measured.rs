@@ -132,6 +132,15 @@ fn col(header: &csv::StringRecord, name: &str, source: &str) -> Result<usize> {
     })
 }
 
+/// Largest fraction of rows of a measured CSV that may be invalid (a cell that is text, NaN,
+/// inf or outside [`MEASURED_CELL_LIMITS`]); such rows are counted in the record's
+/// `dropped` and the file is refused above this fraction.
+pub const MAX_BAD_ROW_FRACTION: f64 = 0.01;
+
+/// Largest magnitude of a measured cell: time (s, after unit conversion of the column, 1e7),
+/// pitch (1e4 in the column's unit), plunge (1e7), airspeed (1e4 m/s).
+pub const MEASURED_CELL_LIMITS: (f64, f64, f64, f64) = (1e7, 1e4, 1e7, 1e4);
+
 /// Parse CSV text into records: one per distinct airspeed of the `speed` column, or one record
 /// at `speed_m_s` if the map has no speed column. `source` names the text in messages.
 pub fn parse_records(
@@ -176,12 +185,54 @@ pub fn parse_records(
     };
     // speed bits -> (rows)
     let mut groups: Vec<(f64, Vec<[f64; 3]>, usize)> = Vec::new();
+    let (mut n_rows, mut n_bad) = (0usize, 0usize);
+    let mut first_bad: Option<(usize, String)> = None;
     for rec in rdr.records() {
         let rec = rec.map_err(|e| Error::parse(source, e.to_string()))?;
-        let get = |i: usize| {
-            rec.get(i)
-                .and_then(|v| v.parse::<f64>().ok())
-                .filter(|v| v.is_finite())
+        n_rows += 1;
+        let line = rec.position().map(|p| p.line() as usize).unwrap_or(0);
+        // A cell is a number within the plausible range of its column (MEASURED_CELL_LIMITS);
+        // text, NaN, inf and absurd values make the row bad. Bad rows are counted and
+        // refused above MAX_BAD_ROW_FRACTION of the file.
+        let mut bad_cell: Option<String> = None;
+        let mut get = |i: usize, name: &str, limit: f64| {
+            let cell = rec.get(i).unwrap_or("");
+            match cell.parse::<f64>() {
+                Ok(v) if v.is_finite() && v.abs() <= limit => Some(v),
+                _ => {
+                    if bad_cell.is_none() {
+                        bad_cell = Some(format!(
+                            "column `{name}`: `{}` is not a number within +-{}",
+                            cell.chars().take(40).collect::<String>(),
+                            crate::error::num(limit)
+                        ));
+                    }
+                    None
+                }
+            }
+        };
+        let (lt, lp, lh, lu) = MEASURED_CELL_LIMITS;
+        let t_v = get(it, &map.time, lt);
+        let p_v = get(ip, &map.pitch, lp);
+        let h_v = get(ih, &map.plunge, lh);
+        let u_v = iu.and_then(|i| get(i, map.speed.as_deref().unwrap_or("speed"), lu));
+        if let Some(b) = bad_cell {
+            n_bad += 1;
+            if first_bad.is_none() {
+                first_bad = Some((line, b));
+            }
+        }
+        let get_cached = [t_v, p_v, h_v];
+        let get = |i: usize| -> Option<f64> {
+            if i == it {
+                get_cached[0]
+            } else if i == ip {
+                get_cached[1]
+            } else if i == ih {
+                get_cached[2]
+            } else {
+                u_v
+            }
         };
         let u = match iu {
             Some(i) => get(i),
@@ -208,15 +259,32 @@ pub fn parse_records(
             _ => groups[gi].2 += 1,
         }
     }
+    if let Some((line, why)) = first_bad {
+        if n_bad as f64 > MAX_BAD_ROW_FRACTION * n_rows as f64 {
+            return Err(Error::Parse {
+                file: source.to_string(),
+                line: Some(line),
+                message: format!(
+                    "{why}; {n_bad} of {n_rows} rows are not valid (more than {}% refused)",
+                    MAX_BAD_ROW_FRACTION * 100.0
+                ),
+            });
+        }
+    }
     let mut out = Vec::new();
     for (u, mut rows, dropped) in groups {
         rows.sort_by(|a, b| a[0].total_cmp(&b[0]));
         rows.dedup_by(|a, b| a[0] == b[0]);
         if rows.len() < 16 {
+            let what = if iu.is_some() {
+                format!("airspeed {} m/s", crate::error::num(u))
+            } else {
+                "the record".to_string()
+            };
             return Err(Error::invalid(
                 "rows",
                 format!(
-                    "{source}: airspeed {u} m/s has only {} valid rows (need 16)",
+                    "{source}: {what} has only {} valid rows (need 16)",
                     rows.len()
                 ),
             ));

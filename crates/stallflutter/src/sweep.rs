@@ -186,6 +186,7 @@ fn run_branch(
             }
         };
         let r = simulate_from(&sys, &summary_only(sim), y0, mode0);
+        crate::interrupt::check()?;
         // A branch carries an oscillation; where the previous point came to rest (or blew up)
         // the next one is disturbed again, as an experimenter would.
         carry = if matches!(

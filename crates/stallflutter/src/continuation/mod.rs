@@ -94,6 +94,12 @@ impl Model {
     /// is [`Error::Numerical`]. A branch that cannot be continued further ends with a
     /// [`StopReason`], not an error.
     pub fn continuation(&self, opt: &ContinuationOptions) -> Result<Continuation> {
+        let c = self.continuation_run(opt)?;
+        crate::interrupt::check()?;
+        Ok(c)
+    }
+
+    fn continuation_run(&self, opt: &ContinuationOptions) -> Result<Continuation> {
         opt.validate()?;
         #[allow(unreachable_patterns)]
         match self.aero_kind() {

@@ -141,6 +141,9 @@ impl<'a> Shooting<'a> {
             return Err(SolveError::WorkLimit);
         }
         self.flows.set(k);
+        if crate::interrupt::requested() {
+            return Err(SolveError::Fatal("interrupted".into()));
+        }
         if self.steps.get() > MAX_STEPS_PER_PERIOD {
             return Err(SolveError::Fatal(format!(
                 "one period needs {} time steps (more than {MAX_STEPS_PER_PERIOD}): increase \
