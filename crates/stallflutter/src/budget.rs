@@ -82,17 +82,6 @@ pub fn check_run(opt: &SimOptions) -> Result<()> {
             format!("must be a finite number > 0 s, got {}", num(opt.sample_dt)),
         ));
     }
-    if opt.duration / opt.sample_dt > MAX_STEPS_PER_RUN {
-        return Err(Error::budget(
-            "sample_dt",
-            format!(
-                "{} s at sample_dt = {} s is more than {MAX_STEPS_PER_RUN:e} samples per run; \
-                 increase sample_dt or shorten the duration",
-                num(opt.duration),
-                num(opt.sample_dt)
-            ),
-        ));
-    }
     if opt.duration / opt.dt > MAX_STEPS_PER_RUN {
         return Err(Error::budget(
             "duration",
@@ -101,6 +90,17 @@ pub fn check_run(opt: &SimOptions) -> Result<()> {
                  shorten the duration or increase dt",
                 num(opt.duration),
                 num(opt.dt)
+            ),
+        ));
+    }
+    if opt.duration / opt.sample_dt > MAX_STEPS_PER_RUN {
+        return Err(Error::budget(
+            "duration",
+            format!(
+                "{} s at sample_dt = {} s is more than {MAX_STEPS_PER_RUN:e} samples per run; \
+                 shorten the duration or raise simulation.sample_dt_s",
+                num(opt.duration),
+                num(opt.sample_dt)
             ),
         ));
     }
