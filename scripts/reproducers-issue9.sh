@@ -33,10 +33,10 @@ printf '%s\n' "$base" | sed -E 's/^damping = .*/damping = [[1.0], [0.0, 1.0]]/' 
 printf '%s\n' "$base" | awk 'BEGIN{skip=0} /^\[simulation/{skip=1;next} /^\[/{if(skip&&$0!~/^\[simulation/)skip=0} !skip{print}' > "$tmp/nosim.toml"
 sed -i '1i simulation = [0.5, 0.25, 1, 0.5, 7, 8, 9]' "$tmp/nosim.toml"
 # data files
-for i in $(seq 0 199); do echo "$i,1.0,1.0"; done | sed '1i t,pitch_deg,plunge_mm' > "$tmp/flat.csv"
-for i in $(seq 0 199); do if ((i%2)); then v=1e308; else v=-1e308; fi; echo "$i,$v,$v"; done | sed '1i t,pitch_deg,plunge_mm' > "$tmp/huge.csv"
+for i in $(seq 0 199); do echo "$i,1.0,1.0"; done | sed "1i t_s,pitch_deg,plunge_mm" > "$tmp/flat.csv"
+for i in $(seq 0 199); do if ((i%2)); then v=1e308; else v=-1e308; fi; echo "$i,$v,$v"; done | sed "1i t_s,pitch_deg,plunge_mm" > "$tmp/huge.csv"
 printf 'theta_deg,moment_nm\n-1,-1e308\n-0.5,-1e308\n0.5,1e308\n1,1e308\n' > "$tmp/spring4.csv"
-printf 't,pitch_deg,plunge_mm\n0,1,1\n' > "$tmp/onerow.csv"
+printf 't_s,pitch_deg,plunge_mm\n0,1,1\n' > "$tmp/onerow.csv"
 cat > "$tmp/rows.txt" <<ROWS
 flutter --json > /dev/full
 simulate --speed 14 --json > /dev/full
@@ -53,13 +53,13 @@ $tmp/step.toml|flutter
 $tmp/step6.toml|flutter
 identify decay $tmp/flat.csv
 identify decay $tmp/huge.csv
-identify spring $tmp/spring4.csv --out $tmp/sp-out
+identify spring $tmp/spring4.csv --x theta_deg --f moment_nm --out $tmp/sp-out
 flutter /dev/zero
 simulate --speed 14 --duration 100000 --dt 0.001 --json
 simulate --duration 2000 --speed 14 --json
 reproduce --duration 1e9 --out $tmp/r1
 reproduce --duration 1e308 --out $tmp/r2
-pitching --k 1e-9
+pitching --mach 0.3 --k 1e-9
 pitching --mach 0.3 --k 0.1 --mean 10 --amplitude 0 --json
 measured bifurcation $tmp/huge.csv --out $tmp/mb
 measured spectra $tmp/huge.csv --out $tmp/ms

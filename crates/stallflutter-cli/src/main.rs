@@ -418,6 +418,7 @@ fn flutter(a: FlutterArgs) -> Result<()> {
         check_preset(p)?;
     }
     let records = model.flutter_records(&presets)?;
+    crate::output::check(&records)?;
     if a.common.json {
         return print_json(&records);
     }
@@ -463,6 +464,7 @@ fn simulate(a: SimulateArgs) -> Result<()> {
     if let Some(dir) = &a.out {
         write_outputs(dir, &sim, &summary)?;
     }
+    crate::output::check(&summary)?;
     if a.common.json {
         return print_json(&summary);
     }
@@ -533,6 +535,7 @@ fn stability(a: StabilityArgs) -> Result<()> {
     let speed = airspeed(&model, a.point.speed, a.point.reduced_velocity)?;
     let preset = check_preset(a.point.preset.unwrap_or(model.case().structure.preset_deg))?;
     let st = model.stability(speed, preset)?;
+    crate::output::check(&st)?;
     if a.common.json {
         return print_json(&st);
     }
@@ -610,6 +613,7 @@ fn sweep_cmd(a: SweepArgs) -> Result<()> {
         }
         plots::save(&dir.join("bifurcation"), &panels, 2)?;
     }
+    crate::output::check(&record)?;
     if a.common.json {
         return print_json(&record);
     }
@@ -668,6 +672,7 @@ fn reproduce_cmd(a: ReproduceArgs) -> Result<()> {
         let study = stallflutter::paper::readings(&case, &settings, &bars)?;
         bars.finish();
         reproduce::write_readings(&a.out, &study)?;
+        crate::output::check(&study)?;
         if a.json {
             return print_json(&study);
         }
@@ -706,8 +711,9 @@ fn reproduce_cmd(a: ReproduceArgs) -> Result<()> {
     bars.finish();
     reproduce::write_reproduction(&a.out, &rep, &source)?;
     let summary = &rep.summary;
+    crate::output::check(&summary)?;
     if a.json {
-        return print_json(summary);
+        return print_json(&summary);
     }
     outln!(
         "Reproduced dos Santos et al. (2017) on {} ({}) in {:.1} s; wrote {}/report.html",

@@ -180,7 +180,7 @@ fn case_model(c: &Option<String>) -> Result<Option<Model>> {
 
 /// Airspeed of a file from the summary.json beside it (as `simulate --out` writes).
 fn summary_speed(path: &Path) -> Option<f64> {
-    let s = std::fs::read_to_string(path.parent()?.join("summary.json")).ok()?;
+    let s = stallflutter::input::read_text(&path.parent()?.join("summary.json")).ok()?;
     let v: serde_json::Value = serde_json::from_str(&s).ok()?;
     v["speed_m_s"].as_f64()
 }
@@ -194,15 +194,13 @@ fn load_records(files: &[PathBuf], c: &Columns) -> Result<Vec<Record>> {
     }
     let mut out = Vec::new();
     for f in files {
-        let text = std::fs::read_to_string(f)
-            .map_err(|e| user(format!("cannot read {}: {e}", f.display())))?;
+        let text = stallflutter::input::read_text(f)?;
         let speed = if map.speed.is_some() {
             None
         } else {
             c.speed.or_else(|| summary_speed(f))
         };
-        let recs = parse_records(&text, &map, speed, &f.display().to_string())
-            .map_err(|e| user(e.to_string()))?;
+        let recs = parse_records(&text, &map, speed, &f.display().to_string())?;
         out.extend(recs);
     }
     out.sort_by(|a, b| a.speed_m_s.total_cmp(&b.speed_m_s));
@@ -361,6 +359,7 @@ fn bifurcation_cmd(a: MeasuredArgs) -> Result<()> {
         }
         save(&dir.join("bifurcation"), &[pitch, plunge], 2)?;
     }
+    crate::output::check(&record)?;
     if a.json {
         return print_json(&record);
     }
@@ -503,6 +502,7 @@ fn onset_cmd(a: MeasuredArgs) -> Result<()> {
             2,
         )?;
     }
+    crate::output::check(&est)?;
     if a.json {
         return print_json(&est);
     }
@@ -536,8 +536,7 @@ pub fn identify(cmd: IdentifyCommand) -> Result<()> {
 }
 
 fn read_columns(path: &Path, names: &[&str]) -> Result<Vec<Vec<f64>>> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| user(format!("cannot read {}: {e}", path.display())))?;
+    let text = stallflutter::input::read_text(path)?;
     let mut rdr = csv::ReaderBuilder::new()
         .comment(Some(b'#'))
         .trim(csv::Trim::All)
@@ -559,21 +558,50 @@ fn read_columns(path: &Path, names: &[&str]) -> Result<Vec<Vec<f64>>> {
             })
         })
         .collect::<Result<_>>()?;
+    // Cells must be numbers of plausible magnitude (|v| <= 1e12); rows with other cells are
+    // counted and the file refused above MAX_BAD_ROW_FRACTION (docs/reliability.md).
+    const LIMIT: f64 = 1e12;
     let mut cols = vec![Vec::new(); names.len()];
+    let (mut n, mut bad) = (0usize, 0usize);
+    let mut first_bad: Option<(usize, String)> = None;
     for rec in rdr.records() {
-        let rec = rec.map_err(|e| user(format!("{}: {e}", path.display())))?;
+        let rec = rec.map_err(|e| stallflutter::Error::parse(path.display().to_string(), e.to_string()))?;
+        n += 1;
         let vals: Vec<Option<f64>> = idx
             .iter()
             .map(|&i| {
                 rec.get(i)
                     .and_then(|v| v.parse::<f64>().ok())
-                    .filter(|v| v.is_finite())
+                    .filter(|v| v.is_finite() && v.abs() <= LIMIT)
             })
             .collect();
         if vals.iter().all(|v| v.is_some()) {
             for (c, v) in cols.iter_mut().zip(vals) {
                 c.push(v.unwrap_or(0.0));
             }
+        } else {
+            bad += 1;
+            if first_bad.is_none() {
+                let j = vals.iter().position(|v| v.is_none()).unwrap_or(0);
+                first_bad = Some((
+                    rec.position().map(|p| p.line() as usize).unwrap_or(0),
+                    format!(
+                        "column `{}`: `{}` is not a number within +-1e12",
+                        names[j],
+                        rec.get(idx[j]).unwrap_or("").chars().take(40).collect::<String>()
+                    ),
+                ));
+            }
+        }
+    }
+    if let Some((line, why)) = first_bad {
+        if bad as f64 > stallflutter::measured::MAX_BAD_ROW_FRACTION * n as f64 {
+            return Err(stallflutter::Error::Parse {
+                file: path.display().to_string(),
+                line: Some(line),
+                message: format!("{why}; {bad} of {n} rows are not valid (more than 1% refused)"),
+            }
+            .into());
         }
     }
     Ok(cols)
@@ -627,6 +655,7 @@ fn spring_cmd(a: SpringArgs) -> Result<()> {
             2,
         )?;
     }
+    crate::output::check(&record)?;
     if a.json {
         return print_json(&record);
     }
@@ -678,6 +707,7 @@ fn decay_cmd(a: DecayArgs) -> Result<()> {
     .map_err(|e| user(e.to_string()))?;
     let model = case_model(&a.case)?;
     let record = DecayRecord::new(modes, model.as_ref().map(|m| (m.case(), m.section())));
+    crate::output::check(&record)?;
     if a.json {
         return print_json(&record);
     }

@@ -95,8 +95,7 @@ pub fn run(a: PitchingArgs) -> Result<()> {
     let frame = match &a.compare {
         None => None,
         Some(p) => {
-            let text = std::fs::read_to_string(p)
-                .map_err(|e| user(format!("--compare: cannot read {}: {e}", p.display())))?;
+            let text = stallflutter::input::read_text(p)?;
             Some(
                 MeasuredFrame::parse(&text)
                     .map_err(|e| user(format!("--compare {}: {e}", p.display())))?,
@@ -180,6 +179,7 @@ pub fn run(a: PitchingArgs) -> Result<()> {
     if let Some(dir) = &a.out {
         write_outputs(dir, &cycle, frame.as_ref(), &summary, &model)?;
     }
+    crate::output::check(&summary)?;
     if a.json {
         return print_json(&summary);
     }

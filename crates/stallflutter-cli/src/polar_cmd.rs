@@ -126,6 +126,7 @@ pub fn run(a: PolarArgs) -> Result<()> {
         write_json(&dir.join("polar.json"), &r)?;
         save(&dir.join("polar"), &panels(&r), 2)?;
     }
+    crate::output::check(&r)?;
     if a.json {
         return print_json(&r);
     }

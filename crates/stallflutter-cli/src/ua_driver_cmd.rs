@@ -49,8 +49,7 @@ pub fn run(a: UaDriverArgs) -> Result<()> {
     let diff = match &a.compare {
         None => None,
         Some(p) => {
-            let text = std::fs::read_to_string(p)
-                .map_err(|e| user(format!("--compare: cannot read {}: {e}", p.display())))?;
+            let text = stallflutter::input::read_text(p)?;
             let base =
                 OutFile::parse(&text, &p.display().to_string()).map_err(|e| user(e.to_string()))?;
             Some(ua_driver::compare(&r, &base).map_err(|e| user(e.to_string()))?)

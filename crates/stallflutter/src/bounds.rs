@@ -237,7 +237,18 @@ mod tests {
 
     #[test]
     fn docs_list_the_bounds() {
-        let doc = include_str!("../../../docs/reliability.md");
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../docs/reliability.md");
+        let doc = std::fs::read_to_string(path).expect("docs/reliability.md");
+        if std::env::var_os("STALLFLUTTER_BLESS").is_some() {
+            // Regenerate the table between the markers.
+            let (a, b) = (
+                doc.find("<!-- bounds -->").expect("marker") + "<!-- bounds -->\n".len(),
+                doc.find("<!-- /bounds -->").expect("marker"),
+            );
+            let new = format!("{}{}{}", &doc[..a], markdown_table(), &doc[b..]);
+            std::fs::write(path, new).expect("write docs/reliability.md");
+            return;
+        }
         assert!(
             doc.contains(&markdown_table()),
             "docs/reliability.md must contain the bounds table:\n{}",

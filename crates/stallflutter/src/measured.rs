@@ -149,6 +149,7 @@ pub fn parse_records(
     speed_m_s: Option<f64>,
     source: &str,
 ) -> Result<Vec<Record>> {
+    let text = crate::input::strip_bom(text);
     let mut rdr = csv::ReaderBuilder::new()
         .comment(Some(b'#'))
         .trim(csv::Trim::All)

@@ -120,6 +120,7 @@ impl DriverFile {
 
     /// Parse driver text; `dir` resolves relative file names, `stem` is the default root name.
     pub fn parse(text: &str, source: &str, dir: &Path, stem: &str) -> Result<Self> {
+        let text = crate::input::strip_bom(text);
         let mut vals: std::collections::HashMap<String, (Vec<String>, usize)> = Default::default();
         for (i, raw) in text.lines().enumerate() {
             let line = raw.trim();

@@ -912,6 +912,7 @@ impl Polar {
     /// NAME; the UA block lines may be missing or say `Default`. Table columns: alpha (deg),
     /// Cl, Cd and, if present in every row, Cm.
     pub fn from_airfoilinfo_str(text: &str, source: &str) -> Result<Self> {
+        let text = crate::input::strip_bom(text);
         let mut c = Cursor::new(text, source);
         let mut warnings = Vec::new();
         let interp = match c.optional("InterpOrd") {
@@ -1180,6 +1181,7 @@ impl Polar {
     /// Parse a CSV polar: optional `#` comment lines, the header `alpha_deg,cl,cd[,cm]`, then
     /// one row per angle. UA coefficients are all computed defaults; Re is taken as 1 million.
     pub fn from_csv_str(text: &str, source: &str) -> Result<Self> {
+        let text = crate::input::strip_bom(text);
         let mut header: Option<(Vec<String>, usize)> = None;
         let mut alpha_deg = Vec::new();
         let (mut cl, mut cd, mut cm) = (Vec::new(), Vec::new(), Vec::new());

@@ -36,11 +36,22 @@ pub struct MeasuredFrame {
     pub series: BTreeMap<String, Vec<(f64, f64)>>,
 }
 
+/// The series names of a measured frame (a misspelled name is an error, not ignored).
+pub const SERIES: [&str; 6] = [
+    "cl_vs_alpha_deg",
+    "cm_vs_alpha_deg",
+    "cd_vs_alpha_deg",
+    "cl_vs_phase_deg",
+    "cm_vs_phase_deg",
+    "cd_vs_phase_deg",
+];
+
 impl MeasuredFrame {
     /// Parse the CSV text: `#` comment lines, the header `series,x,y`, then rows
     /// `name,x,y` with finite numbers. At least one of `cl_vs_alpha_deg`, `cm_vs_alpha_deg`
     /// with 4 or more points is required. Errors name `compare` and the line.
     pub fn parse(text: &str) -> Result<Self> {
+        let text = crate::input::strip_bom(text);
         let field = "compare";
         let mut comments = Vec::new();
         let mut conditions = FrameConditions::default();
@@ -104,6 +115,16 @@ impl MeasuredFrame {
                     )),
                 }
             };
+            if !SERIES.contains(&cols[0]) {
+                return Err(Error::invalid(
+                    field,
+                    format!(
+                        "line {lno}: unknown series `{}` (expected one of {})",
+                        cols[0].chars().take(40).collect::<String>(),
+                        SERIES.join(", ")
+                    ),
+                ));
+            }
             let x = num(cols[1], "x")?;
             let y = num(cols[2], "y")?;
             series.entry(cols[0].to_string()).or_default().push((x, y));
