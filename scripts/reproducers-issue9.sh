@@ -59,10 +59,10 @@ simulate --speed 14 --duration 100000 --dt 0.001 --json
 simulate --duration 2000 --speed 14 --json
 reproduce --duration 1e9 --out $tmp/r1
 reproduce --duration 1e308 --out $tmp/r2
-pitching --mach 0.3 --k 1e-9
+pitching --mach 0.3 --k 1e-9 --mean 10 --amplitude 5
 pitching --mach 0.3 --k 0.1 --mean 10 --amplitude 0 --json
-measured bifurcation $tmp/huge.csv --out $tmp/mb
-measured spectra $tmp/huge.csv --out $tmp/ms
+measured bifurcation $tmp/huge.csv --speed 10 --out $tmp/mb
+measured spectra $tmp/huge.csv --speed 10 --out $tmp/ms
 reproduce --speed-step 5 --duration 2 --out $tmp/r3
 $tmp/linear-extra.toml|case check
 $tmp/damp3.toml|case check

@@ -132,6 +132,9 @@ fn col(header: &csv::StringRecord, name: &str, source: &str) -> Result<usize> {
     })
 }
 
+/// Iteration cap of the singular value decompositions (spring fit, ERA).
+pub const SVD_ITERATIONS: usize = 10_000;
+
 /// Largest fraction of rows of a measured CSV that may be invalid (a cell that is text, NaN,
 /// inf or outside [`MEASURED_CELL_LIMITS`]); such rows are counted in the record's
 /// `dropped` and the file is refused above this fraction.
@@ -608,9 +611,28 @@ pub fn fit_spring(x: &[f64], f: &[f64], powers: &[u32]) -> Result<SpringFit> {
             "non-finite value in the spring data",
         ));
     }
+    if let Some(p) = powers.iter().find(|&&p| p == 0 || p > 15) {
+        return Err(Error::invalid(
+            "powers",
+            format!("powers must be 1 to 15, got {p}"),
+        ));
+    }
     let a = DMatrix::from_fn(x.len(), powers.len(), |i, j| x[i].powi(powers[j] as i32));
+    if !a.iter().all(|v| v.is_finite() && v.abs() < 1e150) {
+        return Err(Error::invalid(
+            "data",
+            "x^p overflows for these displacements and powers (rescale x)",
+        ));
+    }
     let b = DVector::from_column_slice(f);
-    let svd = a.clone().svd(true, true);
+    let svd = a
+        .clone()
+        .try_svd(true, true, f64::EPSILON, SVD_ITERATIONS)
+        .ok_or_else(|| Error::NoConvergence {
+            procedure: "spring fit singular value decomposition".into(),
+            iterations: SVD_ITERATIONS,
+            residual: f64::INFINITY,
+        })?;
     let c = svd
         .solve(&b, 1e-12)
         .map_err(|e| Error::numerical("spring fit (SVD)", e))?;
@@ -681,7 +703,28 @@ pub fn identify_modes(
     let h = |shift: usize| DMatrix::from_fn(rows * m, cols, |r, c| data[r % m][r / m + c + shift]);
     let h0 = h(0);
     let h1 = h(1);
-    let svd = h0.svd(true, true);
+    if !h0.iter().chain(h1.iter()).all(|v| v.is_finite()) {
+        return Err(Error::invalid("signals", "the signals are not finite"));
+    }
+    let svd = h0
+        .try_svd(true, true, f64::EPSILON, SVD_ITERATIONS)
+        .ok_or_else(|| Error::NoConvergence {
+            procedure: "ERA singular value decomposition".into(),
+            iterations: SVD_ITERATIONS,
+            residual: f64::INFINITY,
+        })?;
+    let s = &svd.singular_values;
+    let r_needed = (2 * n_modes).min(s.len());
+    if s.is_empty() || !(s[0] > 0.0) || s[r_needed - 1] <= 1e-12 * s[0] {
+        return Err(Error::invalid(
+            "signals",
+            format!(
+                "the record holds fewer than {} independent components (a flat or \
+                 single-frequency signal): nothing to identify for {n_modes} modes",
+                2 * n_modes
+            ),
+        ));
+    }
     let (u, vt) = (
         svd.u
             .ok_or_else(|| Error::numerical("ERA (SVD)", "no left singular vectors"))?,
@@ -694,7 +737,7 @@ pub fn identify_modes(
     let s_inv_sqrt =
         DMatrix::from_diagonal(&svd.singular_values.rows(0, r).map(|s| 1.0 / s.sqrt()));
     let a = &s_inv_sqrt * ur.transpose() * &h1 * vr.transpose() * &s_inv_sqrt;
-    let ev = a.complex_eigenvalues();
+    let ev = crate::stability::eigenvalues(&a)?;
     let mut modes: Vec<IdentifiedMode> = ev
         .iter()
         .filter(|z| z.im > 1e-9)
