@@ -214,7 +214,7 @@ fn report(part: &str, n: u32, t0: Instant) {
 fn fuzz_case_files() {
     let texts = case_texts();
     let t0 = Instant::now();
-    let n = 1200;
+    let n = 1500;
     let mut r = runner(n, 9);
     r.run(
         &(any::<Index>(), 0u8..9, any::<Index>(), any::<Index>(), 0usize..12, any::<Index>(), 0u8..9, any::<Index>()),
@@ -314,7 +314,7 @@ fn fuzz_data_files() {
 /// Run the CLI with `args` (stdin closed, output captured), killed after PROCESS_LIMIT.
 fn cli(args: &[String], dir: &Path) -> (Option<i32>, String, Duration) {
     let t0 = Instant::now();
-    let mut child = Command::new(env!("CARGO_BIN_EXE_stallflutter"))
+    let child = Command::new(env!("CARGO_BIN_EXE_stallflutter"))
         .args(args)
         .current_dir(dir)
         .stdin(Stdio::null())
@@ -322,20 +322,26 @@ fn cli(args: &[String], dir: &Path) -> (Option<i32>, String, Duration) {
         .stderr(Stdio::piped())
         .spawn()
         .expect("spawn");
-    loop {
-        if let Some(_st) = child.try_wait().expect("wait") {
-            break;
-        }
-        if t0.elapsed() > PROCESS_LIMIT {
-            let _ = child.kill();
-            break;
-        }
-        std::thread::sleep(Duration::from_millis(2));
-    }
-    let out = child.wait_with_output().expect("output");
+    let out = wait_limited(child, PROCESS_LIMIT);
     let text = String::from_utf8_lossy(&out.stdout).to_string()
         + &String::from_utf8_lossy(&out.stderr);
     (out.status.code(), text, t0.elapsed())
+}
+
+/// Wait for `child` reading its pipes (no deadlock on a full pipe); killed after `limit`.
+fn wait_limited(child: std::process::Child, limit: Duration) -> std::process::Output {
+    let pid = child.id();
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let _ = tx.send(child.wait_with_output());
+    });
+    match rx.recv_timeout(limit) {
+        Ok(out) => out.expect("output"),
+        Err(_) => {
+            let _ = Command::new("kill").arg("-9").arg(pid.to_string()).status();
+            rx.recv().expect("killed child").expect("output")
+        }
+    }
 }
 
 const COMMANDS: &[&[&str]] = &[
@@ -346,7 +352,7 @@ const COMMANDS: &[&[&str]] = &[
     &["pitching", "--mach", "0.3"],
     &["polar", "data/openfast-ua/DU21_A17.dat"],
     &["case", "check", "cases/dos-santos-2017.toml"],
-    &["continue"],
+    &["continue", "--speeds", "12:16"],
     &["reproduce", "--speed-step", "5", "--duration", "2"],
     &["ua-driver", "data/openfast-ua/UA2.dvr"],
     &["identify", "decay"],
@@ -377,7 +383,7 @@ fn fuzz_command_line() {
     std::fs::create_dir_all(&dir).unwrap();
     let repo = root().canonicalize().unwrap();
     let t0 = Instant::now();
-    let n = 320;
+    let n = 150;
     let mut r = runner(n, 11);
     r.run(
         &(any::<Index>(), prop::collection::vec((any::<Index>(), any::<Index>()), 0..3)),

@@ -7,8 +7,6 @@
 //! failures (a file that cannot be read or written, a failed write to stdout), 130 for an
 //! interrupted run.
 
-use thiserror::Error;
-
 /// Exit code of a user error: an invalid value, a malformed file, a work budget.
 pub const EXIT_USER: u8 = 2;
 /// Exit code of a numerical failure on valid input (no convergence, non-finite result).
@@ -19,10 +17,9 @@ pub const EXIT_IO: u8 = 4;
 pub const EXIT_INTERRUPTED: u8 = 130;
 
 /// Every error the library reports. Messages name the offending field, file or procedure.
-#[derive(Debug, Error)]
+#[derive(Debug)]
 pub enum Error {
     /// A case file or argument is invalid; `field` is the dotted path of the value.
-    #[error("invalid `{field}`: {reason}")]
     Invalid {
         /// Dotted path of the offending value, e.g. `structure.airfoil_mass_kg`.
         field: String,
@@ -30,7 +27,6 @@ pub enum Error {
         reason: String,
     },
     /// An input file (case, CSV, polar, driver file) does not parse.
-    #[error("{file}{}: {message}", line.map(|l| format!(", line {l}")).unwrap_or_default())]
     Parse {
         /// The file (or `case` for TOML text without a file).
         file: String,
@@ -41,7 +37,6 @@ pub enum Error {
     },
     /// The work of a command exceeds its budget (time steps, eigen-solves, samples); `field`
     /// names the input to change.
-    #[error("work budget: `{field}`: {reason}")]
     Budget {
         /// The input that sets the work (e.g. `duration`, `flutter.speed_step_m_s`).
         field: String,
@@ -49,7 +44,6 @@ pub enum Error {
         reason: String,
     },
     /// An iterative procedure reached its iteration cap without converging.
-    #[error("{procedure} did not converge in {iterations} iterations (residual {})", num(*residual))]
     NoConvergence {
         /// The procedure, e.g. `equilibrium Newton at U = 14 m/s`.
         procedure: String,
@@ -60,7 +54,6 @@ pub enum Error {
     },
     /// A numerical procedure failed on valid input for another reason (a singular matrix,
     /// a non-finite intermediate result).
-    #[error("numerical failure in {procedure}: {reason}")]
     Numerical {
         /// The procedure.
         procedure: String,
@@ -68,7 +61,6 @@ pub enum Error {
         reason: String,
     },
     /// A file cannot be read or written.
-    #[error("{path}: {message}")]
     Io {
         /// The file or folder.
         path: String,
@@ -77,7 +69,6 @@ pub enum Error {
     },
     /// A result has a non-finite number where a finite one is required (refused rather than
     /// written as `NaN`/`null`).
-    #[error("non-finite value of `{path}` in the {what}; refused")]
     NonFinite {
         /// The record (e.g. `simulation record`).
         what: String,
@@ -85,8 +76,89 @@ pub enum Error {
         path: String,
     },
     /// The run was interrupted (Ctrl-C / KeyboardInterrupt).
-    #[error("interrupted")]
     Interrupted,
+}
+
+impl Error {
+    /// The message before [`tidy_numbers`].
+    fn raw(&self) -> String {
+        match self {
+            Error::Invalid { field, reason } => format!("invalid `{field}`: {reason}"),
+            Error::Parse {
+                file,
+                line,
+                message,
+            } => format!(
+                "{file}{}: {message}",
+                line.map(|l| format!(", line {l}")).unwrap_or_default()
+            ),
+            Error::Budget { field, reason } => format!("work budget: `{field}`: {reason}"),
+            Error::NoConvergence {
+                procedure,
+                iterations,
+                residual,
+            } => format!(
+                "{procedure} did not converge in {iterations} iterations (residual {})",
+                num(*residual)
+            ),
+            Error::Numerical { procedure, reason } => {
+                format!("numerical failure in {procedure}: {reason}")
+            }
+            Error::Io { path, message } => format!("{path}: {message}"),
+            Error::NonFinite { what, path } => {
+                format!("non-finite value of `{path}` in the {what}; refused")
+            }
+            Error::Interrupted => "interrupted".into(),
+        }
+    }
+}
+
+impl std::fmt::Display for Error {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&tidy_numbers(&self.raw()))
+    }
+}
+
+impl std::error::Error for Error {}
+
+/// `msg` with every number written with more than 15 digits (an extreme value echoed by a
+/// parser, e.g. `1e300` printed in full) replaced by its short form ([`num`]).
+pub fn tidy_numbers(msg: &str) -> String {
+    let b = msg.as_bytes();
+    let mut out = String::with_capacity(msg.len());
+    let mut i = 0;
+    while i < b.len() {
+        let starts = b[i].is_ascii_digit()
+            || (b[i] == b'-' && i + 1 < b.len() && b[i + 1].is_ascii_digit());
+        let after_word = i > 0 && (b[i - 1].is_ascii_alphanumeric() || b[i - 1] == b'_');
+        if starts && !after_word {
+            let mut j = i + 1;
+            while j < b.len()
+                && (b[j].is_ascii_digit()
+                    || b[j] == b'.'
+                    || ((b[j] == b'e' || b[j] == b'E')
+                        && j + 1 < b.len()
+                        && (b[j + 1].is_ascii_digit() || b[j + 1] == b'-')))
+            {
+                if b[j] == b'e' || b[j] == b'E' {
+                    j += 1;
+                }
+                j += 1;
+            }
+            let tok = &msg[i..j];
+            let digits = tok.bytes().filter(|c| c.is_ascii_digit()).count();
+            match tok.parse::<f64>() {
+                Ok(v) if digits > 15 => out.push_str(&num(v)),
+                _ => out.push_str(tok),
+            }
+            i = j;
+        } else {
+            let ch = msg[i..].chars().next().unwrap_or(' ');
+            out.push(ch);
+            i += ch.len_utf8();
+        }
+    }
+    out
 }
 
 impl Error {
@@ -234,6 +306,15 @@ mod tests {
         assert_eq!(num(123456.7), "123457");
         assert_eq!(num(f64::NAN), "NaN");
         assert!(num(f64::MAX).len() < 16);
+    }
+
+    #[test]
+    fn long_numbers_in_messages_are_shortened() {
+        let long = format!("invalid type: floating point `{:.1}`, frame_10022 ok", 1e300);
+        let t = tidy_numbers(&long);
+        assert_eq!(t, "invalid type: floating point `1e300`, frame_10022 ok");
+        assert_eq!(tidy_numbers("-0.000000000000000000001 deg"), "-1e-21 deg");
+        assert_eq!(tidy_numbers("line 12: 3.25"), "line 12: 3.25");
     }
 
     #[test]

@@ -467,6 +467,10 @@ impl ContinuationOptions {
     /// Check every option against its documented range (errors name the option).
     pub fn validate(&self) -> Result<()> {
         let (a, b) = (self.speed_min_m_s, self.speed_max_m_s);
+        crate::bounds::check("speed", a)?;
+        crate::bounds::check("speed", b)?;
+        crate::bounds::check("preset", self.preset_deg)?;
+        crate::bounds::check("dt", self.dt_s)?;
         if !(a.is_finite() && b.is_finite() && a > 0.0 && b > a) {
             return Err(Error::invalid(
                 "speeds",
@@ -539,10 +543,14 @@ impl ContinuationOptions {
                 format!("must be > 0 s, got {}", self.settle_duration_s),
             ));
         }
-        if self.settle_duration_s / self.dt_s > 1e8 {
-            return Err(Error::invalid(
+        if self.settle_duration_s / self.dt_s > crate::budget::MAX_STEPS_PER_RUN {
+            return Err(Error::budget(
                 "settle_duration_s",
-                "more than 1e8 time steps requested",
+                format!(
+                    "more than {:e} time steps requested (budget of one run); shorten \
+                     settle_duration_s",
+                    crate::budget::MAX_STEPS_PER_RUN
+                ),
             ));
         }
         if self.max_newton_iterations == 0 || self.max_newton_iterations > 1000 {
