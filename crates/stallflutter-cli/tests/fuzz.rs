@@ -214,7 +214,7 @@ fn report(part: &str, n: u32, t0: Instant) {
 fn fuzz_case_files() {
     let texts = case_texts();
     let t0 = Instant::now();
-    let n = 1500;
+    let n = 3000;
     let mut r = runner(n, 9);
     r.run(
         &(any::<Index>(), 0u8..9, any::<Index>(), any::<Index>(), 0usize..12, any::<Index>(), 0u8..9, any::<Index>()),
@@ -266,7 +266,7 @@ fn fuzz_data_files() {
     };
     let dvr = data("data/openfast-ua/UA2.dvr");
     let t0 = Instant::now();
-    let n = 500;
+    let n = 1000;
     let mut r = runner(n, 10);
     r.run(
         &(0u8..4, 0u8..9, any::<Index>(), any::<Index>()),
@@ -383,7 +383,7 @@ fn fuzz_command_line() {
     std::fs::create_dir_all(&dir).unwrap();
     let repo = root().canonicalize().unwrap();
     let t0 = Instant::now();
-    let n = 150;
+    let n = 300;
     let mut r = runner(n, 11);
     r.run(
         &(any::<Index>(), prop::collection::vec((any::<Index>(), any::<Index>()), 0..3)),
