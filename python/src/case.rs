@@ -178,7 +178,8 @@ impl PyCase {
     ) -> PyResult<Bound<'py, PyAny>> {
         let m = model(py, &self.inner, aero)?;
         let p = preset(&self.inner, preset_deg);
-        let report = crate::errors::interruptible(py, || m.flutter(p)).map_err(|e| run_err(py, e))?;
+        let report =
+            crate::errors::interruptible(py, || m.flutter(p)).map_err(|e| run_err(py, e))?;
         to_py(py, &report.record())
     }
 
@@ -229,11 +230,11 @@ impl PyCase {
             .run_options(duration_s, dt_s)
             .map_err(|e| run_err(py, e))?;
         let (sim, record) = crate::errors::interruptible(py, || {
-                let sim = m.simulate(speed, p, &opt)?;
-                let record = m.simulation_record(speed, p, &opt, &sim);
-                Ok::<_, Error>((sim, record))
-            })
-            .map_err(|e| run_err(py, e))?;
+            let sim = m.simulate(speed, p, &opt)?;
+            let record = m.simulation_record(speed, p, &opt, &sim);
+            Ok::<_, Error>((sim, record))
+        })
+        .map_err(|e| run_err(py, e))?;
         PySimulation::new(py, sim.series, to_py(py, &record)?)
     }
 

@@ -65,8 +65,8 @@ pub(crate) fn run<'py>(
         };
     }
     opt.probe_speeds_m_s = a.at.iter().map(|u| u * scale).collect();
-    let c = crate::errors::interruptible(py, || m.continuation(&opt))
-        .map_err(|e| run_err(py, e))?;
+    let c =
+        crate::errors::interruptible(py, || m.continuation(&opt)).map_err(|e| run_err(py, e))?;
     if a.full {
         to_py(py, &c)
     } else {

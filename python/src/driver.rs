@@ -117,8 +117,10 @@ pub(crate) fn run(py: Python<'_>, case: &Case, a: PitchingArgs<'_>) -> PyResult<
     };
     // Range checks (mach in (0, 0.7), finite motion, k in (0, 2], ...) are the library's and
     // happen before the run starts.
-    let (cycle, record) = crate::errors::interruptible(py, || m.pitching_record(mach, &motion, &opt, frame.as_ref()))
-        .map_err(|e| run_err(py, e))?;
+    let (cycle, record) = crate::errors::interruptible(py, || {
+        m.pitching_record(mach, &motion, &opt, frame.as_ref())
+    })
+    .map_err(|e| run_err(py, e))?;
     PyPitching::new(py, cycle, to_py(py, &record)?)
 }
 

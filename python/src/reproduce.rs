@@ -107,8 +107,10 @@ pub(crate) fn readings<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     let settings = settings_from(py, kwargs)?;
     case.validate().map_err(|e| case_err(py, e))?;
-    let study = crate::errors::interruptible(py, || stallflutter::paper::readings(case, &settings, &NoProgress))
-        .map_err(|e| run_err(py, e))?;
+    let study = crate::errors::interruptible(py, || {
+        stallflutter::paper::readings(case, &settings, &NoProgress)
+    })
+    .map_err(|e| run_err(py, e))?;
     to_py(py, &study)
 }
 

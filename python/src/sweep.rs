@@ -168,8 +168,7 @@ pub(crate) fn run(
     // The library's checks (airspeeds finite, > 0, below Mach 0.7; presets within (-90, 90)
     // deg; the work budget) before any run starts, as in the CLI.
     m.check_sweep(&opt).map_err(|e| run_err(py, e))?;
-    crate::errors::interruptible(py, || m.sweep_record(&opt, &|| {}))
-        .map_err(|e| run_err(py, e))
+    crate::errors::interruptible(py, || m.sweep_record(&opt, &|| {})).map_err(|e| run_err(py, e))
 }
 
 /// The record as the CLI's `sweep --json` object: `{"aero": ..., "points": [...]}`.

@@ -189,7 +189,10 @@ fn print_tables(c: &Continuation, r: &ContinuationRecord) {
     for h in &c.hopf {
         outln!(
             "Hopf point: U = {:.6} m/s (U/(b w_t) = {:.6}), {:.4} Hz, {}",
-            h.speed_m_s, h.reduced_velocity, h.frequency_hz, h.kind
+            h.speed_m_s,
+            h.reduced_velocity,
+            h.frequency_hz,
+            h.kind
         );
     }
     for f in &c.folds {
@@ -225,7 +228,12 @@ fn print_tables(c: &Continuation, r: &ContinuationRecord) {
     }
     outln!(
         "{:>10} {:>10} {:>10} {:>12} {:>12} {:>10}  stable",
-        "U (m/s)", "U/(b w_t)", "T (s)", "pitch (deg)", "plunge (mm)", "max |mu|"
+        "U (m/s)",
+        "U/(b w_t)",
+        "T (s)",
+        "pitch (deg)",
+        "plunge (mm)",
+        "max |mu|"
     );
     for p in &r.branch {
         outln!(

@@ -274,7 +274,9 @@ fn exit_code(e: &anyhow::Error) -> u8 {
     if e.downcast_ref::<UserError>().is_some() {
         return stallflutter::error::EXIT_USER;
     }
-    if e.chain().any(|c| c.downcast_ref::<std::io::Error>().is_some()) {
+    if e.chain()
+        .any(|c| c.downcast_ref::<std::io::Error>().is_some())
+    {
         return stallflutter::error::EXIT_IO;
     }
     1
@@ -358,13 +360,11 @@ pub(crate) fn load_case(path: Option<&Path>) -> Result<Case> {
             // Reads the case's [aero.polar] file relative to the case file, too.
             Case::from_toml_file(p).map_err(|e| match e {
                 // Invalid values: the message names the file too.
-                stallflutter::Error::Invalid { field, reason } => {
-                    stallflutter::Error::Invalid {
-                        field,
-                        reason: format!("{reason} (in {})", p.display()),
-                    }
-                    .into()
+                stallflutter::Error::Invalid { field, reason } => stallflutter::Error::Invalid {
+                    field,
+                    reason: format!("{reason} (in {})", p.display()),
                 }
+                .into(),
                 e => e.into(),
             })
         }
@@ -433,7 +433,10 @@ fn flutter(a: FlutterArgs) -> Result<()> {
     );
     outln!(
         "{:>10}  {:>12}  {:>10}  {:>10}  status",
-        "preset deg", "U_F (m/s)", "U/(b w_t)", "f_F (Hz)"
+        "preset deg",
+        "U_F (m/s)",
+        "U/(b w_t)",
+        "f_F (Hz)"
     );
     for r in records.results {
         let (p, status, note) = (r.preset_deg, r.status, &r.note);
@@ -443,7 +446,9 @@ fn flutter(a: FlutterArgs) -> Result<()> {
             }
             _ => outln!(
                 "{p:>10.2}  {:>12}  {:>10}  {:>10}  {status}: {note}",
-                "-", "-", "-"
+                "-",
+                "-",
+                "-"
             ),
         }
     }
@@ -483,16 +488,24 @@ fn simulate(a: SimulateArgs) -> Result<()> {
     }
     outln!(
         "  settled window {:.2}-{:.2} s, {} cycles",
-        s.window_s[0], s.window_s[1], s.cycles
+        s.window_s[0],
+        s.window_s[1],
+        s.cycles
     );
     outln!("  response           {}", s.response.as_str());
     outln!(
         "  pitch  (deg)       mean {:>9.4}   peak-to-peak {:>9.4}   [{:.4}, {:.4}]",
-        s.pitch_mean_deg, s.pitch_pp_deg, s.pitch_min_deg, s.pitch_max_deg
+        s.pitch_mean_deg,
+        s.pitch_pp_deg,
+        s.pitch_min_deg,
+        s.pitch_max_deg
     );
     outln!(
         "  plunge (mm)        mean {:>9.4}   peak-to-peak {:>9.4}   [{:.4}, {:.4}]",
-        s.plunge_mean_mm, s.plunge_pp_mm, s.plunge_min_mm, s.plunge_max_mm
+        s.plunge_mean_mm,
+        s.plunge_pp_mm,
+        s.plunge_min_mm,
+        s.plunge_max_mm
     );
     match s.frequency_hz {
         Some(f) => outln!("  frequency (Hz)     {f:.4}"),
@@ -551,12 +564,20 @@ fn stability(a: StabilityArgs) -> Result<()> {
     }
     outln!(
         "{:>14}  {:>14}  {:>10}  {:>12}  {:>10}",
-        "Re (1/s)", "Im (rad/s)", "f (Hz)", "f_n (Hz)", "zeta"
+        "Re (1/s)",
+        "Im (rad/s)",
+        "f (Hz)",
+        "f_n (Hz)",
+        "zeta"
     );
     for m in &st.modes {
         outln!(
             "{:>14.5}  {:>14.5}  {:>10.4}  {:>12.4}  {:>10.5}",
-            m.real, m.imag, m.frequency_hz, m.natural_frequency_hz, m.damping_ratio
+            m.real,
+            m.imag,
+            m.frequency_hz,
+            m.natural_frequency_hz,
+            m.damping_ratio
         );
     }
     outln!(
@@ -685,7 +706,13 @@ fn reproduce_cmd(a: ReproduceArgs) -> Result<()> {
         );
         outln!(
             "{:>10} {:>11} {:>17} {:>14} {:>10} {:>8} {:>7}  agree",
-            "A1", "A2", "A3", "A8", "U_F (m/s)", "f_F (Hz)", "Uc/Uc0"
+            "A1",
+            "A2",
+            "A3",
+            "A8",
+            "U_F (m/s)",
+            "f_F (Hz)",
+            "Uc/Uc0"
         );
         for (i, r) in study.rows.iter().enumerate() {
             let f = |v: Option<f64>, d: usize| {
@@ -724,7 +751,8 @@ fn reproduce_cmd(a: ReproduceArgs) -> Result<()> {
     );
     outln!(
         "  {} of {} statements of the paper agree",
-        summary.agreeing, summary.total
+        summary.agreeing,
+        summary.total
     );
     for c in &summary.paper_checks {
         outln!(

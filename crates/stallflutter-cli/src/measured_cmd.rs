@@ -365,7 +365,12 @@ fn bifurcation_cmd(a: MeasuredArgs) -> Result<()> {
     }
     outln!(
         "{:>8} {:>10} {:>10} {:>11} {:>11} {:>8}  response",
-        "U (m/s)", "pitch max", "pitch min", "plunge max", "plunge min", "f (Hz)"
+        "U (m/s)",
+        "pitch max",
+        "pitch min",
+        "plunge max",
+        "plunge min",
+        "f (Hz)"
     );
     for p in pts {
         let s = &p.summary;
@@ -565,7 +570,8 @@ fn read_columns(path: &Path, names: &[&str]) -> Result<Vec<Vec<f64>>> {
     let (mut n, mut bad) = (0usize, 0usize);
     let mut first_bad: Option<(usize, String)> = None;
     for rec in rdr.records() {
-        let rec = rec.map_err(|e| stallflutter::Error::parse(path.display().to_string(), e.to_string()))?;
+        let rec =
+            rec.map_err(|e| stallflutter::Error::parse(path.display().to_string(), e.to_string()))?;
         n += 1;
         let vals: Vec<Option<f64>> = idx
             .iter()
@@ -588,7 +594,11 @@ fn read_columns(path: &Path, names: &[&str]) -> Result<Vec<Vec<f64>>> {
                     format!(
                         "column `{}`: `{}` is not a number within +-1e12",
                         names[j],
-                        rec.get(idx[j]).unwrap_or("").chars().take(40).collect::<String>()
+                        rec.get(idx[j])
+                            .unwrap_or("")
+                            .chars()
+                            .take(40)
+                            .collect::<String>()
                     ),
                 ));
             }
@@ -720,7 +730,8 @@ fn decay_cmd(a: DecayArgs) -> Result<()> {
     for m in &record.modes {
         outln!(
             "  {:8.4} Hz   zeta = {:.4}",
-            m.frequency_hz, m.damping_ratio
+            m.frequency_hz,
+            m.damping_ratio
         );
     }
     if let Some(fr) = &record.case_fragment {

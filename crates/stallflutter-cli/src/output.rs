@@ -12,10 +12,10 @@
 
 use anyhow::Result;
 use serde::Serialize;
+use stallflutter::Error;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
-use stallflutter::Error;
 
 static STDOUT: Mutex<String> = Mutex::new(String::new());
 

@@ -134,7 +134,11 @@ pub fn run(a: PolarArgs) -> Result<()> {
     let d = |x: f64| x.to_degrees();
     outln!(
         "{}: {} table(s), interpolation {:?}; table {} at Re = {} million",
-        r.source, r.tables, r.interp, a.table, r.re_millions
+        r.source,
+        r.tables,
+        r.interp,
+        a.table,
+        r.re_millions
     );
     outln!(
         "UA coefficients{}:",
@@ -155,13 +159,20 @@ pub fn run(a: PolarArgs) -> Result<()> {
     let f = &r.fit;
     outln!(
         "Classic Beddoes-Leishman fit (f inverted from the table, fitted over {:.1}..{:.1} deg):",
-        f.range_deg[0], f.range_deg[1]
+        f.range_deg[0],
+        f.range_deg[1]
     );
     outln!("  alpha0 {:.3} deg  Cn_alpha {:.4} /rad  alpha1 {:.3} deg (above alpha0)  S1 {:.3} deg  S2 {:.3} deg  (rms f error {:.4})", f.alpha0_deg, f.cn_alpha_per_rad, f.alpha1_deg, f.s1_deg, f.s2_deg, f.f_rms_error);
     outln!("  Cn1 estimate {:.4} (table Cn at alpha0 + alpha1)  Cm0 {:.4}  K0 {:.4}  K1 {:.4}  K2 {:.4}", f.cn1_estimate, f.cm0, f.k[0], f.k[1], f.k[2]);
     outln!(
         "{:>9} {:>9} {:>9} {:>9} {:>9} {:>8} {:>8}",
-        "alpha", "Cl", "Cd", "Cm", "Cn", "f_table", "f_fit"
+        "alpha",
+        "Cl",
+        "Cd",
+        "Cm",
+        "Cn",
+        "f_table",
+        "f_fit"
     );
     for p in r
         .rows
@@ -170,7 +181,13 @@ pub fn run(a: PolarArgs) -> Result<()> {
     {
         outln!(
             "{:>9.2} {:>9.4} {:>9.4} {:>9.4} {:>9.4} {:>8.4} {:>8.4}",
-            p.alpha_deg, p.cl, p.cd, p.cm, p.cn, p.f_table, p.f_fit
+            p.alpha_deg,
+            p.cl,
+            p.cd,
+            p.cm,
+            p.cn,
+            p.f_table,
+            p.f_fit
         );
     }
     for w in &r.warnings {

@@ -97,7 +97,9 @@ pub fn run(a: UaDriverArgs) -> Result<()> {
         for c in diff {
             outln!(
                 "    {:<12} {:>11.3e}  (t = {:.4} s)",
-                c.channel, c.max_abs, c.at_time_s
+                c.channel,
+                c.max_abs,
+                c.at_time_s
             );
         }
     }

@@ -175,10 +175,12 @@ fn run_case(text: &str, which: usize) -> Result<(), TestCaseError> {
     }
 }
 
-fn timed(limit: Duration, f: impl FnOnce() -> Result<(), TestCaseError>) -> Result<(), TestCaseError> {
+fn timed(
+    limit: Duration,
+    f: impl FnOnce() -> Result<(), TestCaseError>,
+) -> Result<(), TestCaseError> {
     let t0 = Instant::now();
-    let r = catch_unwind(AssertUnwindSafe(f))
-        .map_err(|_| TestCaseError::fail("panicked"))?;
+    let r = catch_unwind(AssertUnwindSafe(f)).map_err(|_| TestCaseError::fail("panicked"))?;
     let el = t0.elapsed();
     prop_assert!(el < limit, "took {el:?}");
     r
@@ -217,7 +219,16 @@ fn fuzz_case_files() {
     let n = 3000;
     let mut r = runner(n, 9);
     r.run(
-        &(any::<Index>(), 0u8..9, any::<Index>(), any::<Index>(), 0usize..12, any::<Index>(), 0u8..9, any::<Index>()),
+        &(
+            any::<Index>(),
+            0u8..9,
+            any::<Index>(),
+            any::<Index>(),
+            0usize..12,
+            any::<Index>(),
+            0u8..9,
+            any::<Index>(),
+        ),
         |(file, k1, a1, v1, which, a2, k2, v2)| {
             let base = &texts[file.index(texts.len())];
             let mut t = mutate(base, k1, a1, v1, '=');
@@ -228,7 +239,11 @@ fn fuzz_case_files() {
         },
     )
     .unwrap();
-    report("case files (parse, validate, stability/simulate/flutter)", n, t0);
+    report(
+        "case files (parse, validate, stability/simulate/flutter)",
+        n,
+        t0,
+    );
 }
 
 fn data(p: &str) -> String {
@@ -260,7 +275,12 @@ fn fuzz_data_files() {
         let mut s = String::from("alpha_deg,cl,cd,cm\n");
         for a in -20..=20 {
             let a = a as f64;
-            s.push_str(&format!("{a},{},{},{}\n", 0.1 * a, 0.01 + 1e-4 * a * a, -0.001 * a));
+            s.push_str(&format!(
+                "{a},{},{},{}\n",
+                0.1 * a,
+                0.01 + 1e-4 * a * a,
+                -0.001 * a
+            ));
         }
         s
     };
@@ -274,7 +294,8 @@ fn fuzz_data_files() {
             timed(CASE_LIMIT, || match which {
                 0 => {
                     let t = mutate(&csv, kind, at, v, ',');
-                    let recs = measured::parse_records(&t, &ColumnMap::default(), Some(10.0), "m.csv");
+                    let recs =
+                        measured::parse_records(&t, &ColumnMap::default(), Some(10.0), "m.csv");
                     match recs {
                         Ok(recs) => {
                             let pts = measured::bifurcation(&recs, 0.5);
@@ -308,7 +329,11 @@ fn fuzz_data_files() {
         },
     )
     .unwrap();
-    report("data files (measured CSV, AirfoilInfo, CSV polar, driver)", n, t0);
+    report(
+        "data files (measured CSV, AirfoilInfo, CSV polar, driver)",
+        n,
+        t0,
+    );
 }
 
 /// Run the CLI with `args` (stdin closed, output captured), killed after PROCESS_LIMIT.
@@ -323,8 +348,8 @@ fn cli(args: &[String], dir: &Path) -> (Option<i32>, String, Duration) {
         .spawn()
         .expect("spawn");
     let out = wait_limited(child, PROCESS_LIMIT);
-    let text = String::from_utf8_lossy(&out.stdout).to_string()
-        + &String::from_utf8_lossy(&out.stderr);
+    let text =
+        String::from_utf8_lossy(&out.stdout).to_string() + &String::from_utf8_lossy(&out.stderr);
     (out.status.code(), text, t0.elapsed())
 }
 
@@ -386,7 +411,10 @@ fn fuzz_command_line() {
     let n = 300;
     let mut r = runner(n, 11);
     r.run(
-        &(any::<Index>(), prop::collection::vec((any::<Index>(), any::<Index>()), 0..3)),
+        &(
+            any::<Index>(),
+            prop::collection::vec((any::<Index>(), any::<Index>()), 0..3),
+        ),
         |(cmd, flags)| {
             let base = COMMANDS[cmd.index(COMMANDS.len())];
             let mut args: Vec<String> = base

@@ -148,22 +148,67 @@ fn extreme_case_values_are_refused_before_any_numerics() {
     let t = Tmp::new("extreme");
     let b = base_case();
     for (start, line, field, cmd) in [
-        ("airfoil_mass_kg", "airfoil_mass_kg = 1e-300", "structure.airfoil_mass_kg", "flutter"),
-        ("density_kg_m3", "density_kg_m3 = 1e308", "flow.density_kg_m3", "flutter"),
+        (
+            "airfoil_mass_kg",
+            "airfoil_mass_kg = 1e-300",
+            "structure.airfoil_mass_kg",
+            "flutter",
+        ),
+        (
+            "density_kg_m3",
+            "density_kg_m3 = 1e308",
+            "flow.density_kg_m3",
+            "flutter",
+        ),
         ("k1 ", "k1 = 1e308", "aero.beddoes_leishman.k1", "flutter"),
-        ("speed_of_sound_m_s", "speed_of_sound_m_s = 1e308", "flow.speed_of_sound_m_s", "flutter"),
-        ("chord_m", "chord_m = 5e-324", "structure.chord_m", "flutter"),
-        ("eta ", "eta = 1e308", "aero.beddoes_leishman.eta", "flutter"),
-        ("elastic_axis", "elastic_axis = 1e300", "structure.elastic_axis", "stability"),
+        (
+            "speed_of_sound_m_s",
+            "speed_of_sound_m_s = 1e308",
+            "flow.speed_of_sound_m_s",
+            "flutter",
+        ),
+        (
+            "chord_m",
+            "chord_m = 5e-324",
+            "structure.chord_m",
+            "flutter",
+        ),
+        (
+            "eta ",
+            "eta = 1e308",
+            "aero.beddoes_leishman.eta",
+            "flutter",
+        ),
+        (
+            "elastic_axis",
+            "elastic_axis = 1e300",
+            "structure.elastic_axis",
+            "stability",
+        ),
         (
             "coefficients",
             "coefficients = [1e300, 1e300, 1e300]",
             "structure.pitch_spring.coefficients[0]",
             "flutter",
         ),
-        ("speed_step_m_s", "speed_step_m_s = 1e-300", "flutter.speed_step_m_s", "flutter"),
-        ("speed_step_m_s", "speed_step_m_s = 1e-6", "flutter.speed_step_m_s", "flutter"),
-        ("output_every", "output_every = 1000000000", "simulation.output_every", "simulate"),
+        (
+            "speed_step_m_s",
+            "speed_step_m_s = 1e-300",
+            "flutter.speed_step_m_s",
+            "flutter",
+        ),
+        (
+            "speed_step_m_s",
+            "speed_step_m_s = 1e-6",
+            "flutter.speed_step_m_s",
+            "flutter",
+        ),
+        (
+            "output_every",
+            "output_every = 1000000000",
+            "simulation.output_every",
+            "simulate",
+        ),
     ] {
         let f = t.file("c.toml", &replace_line(&b, start, line));
         let mut args = vec![cmd, f.as_str()];
@@ -177,7 +222,11 @@ fn extreme_case_values_are_refused_before_any_numerics() {
         "c.toml",
         &replace_line(&b, "speed_step_m_s", "speed_step_m_s = 1e-4"),
     );
-    expect(&["flutter", &f], 2, &["work budget", "flutter.speed_step_m_s"]);
+    expect(
+        &["flutter", &f],
+        2,
+        &["work budget", "flutter.speed_step_m_s"],
+    );
 }
 
 fn decay_csv(rows: impl Iterator<Item = (f64, f64, f64)>) -> String {
@@ -191,7 +240,10 @@ fn decay_csv(rows: impl Iterator<Item = (f64, f64, f64)>) -> String {
 #[test]
 fn degenerate_measured_signals_end_with_a_clear_error() {
     let t = Tmp::new("signals");
-    let flat = t.file("flat.csv", &decay_csv((0..200).map(|i| (i as f64, 1.0, 1.0))));
+    let flat = t.file(
+        "flat.csv",
+        &decay_csv((0..200).map(|i| (i as f64, 1.0, 1.0))),
+    );
     expect(&["identify", "decay", &flat], 2, &["flat"]);
     let huge = t.file(
         "huge.csv",
@@ -200,10 +252,22 @@ fn degenerate_measured_signals_end_with_a_clear_error() {
             (i as f64, v, v)
         })),
     );
-    expect(&["identify", "decay", &huge], 2, &["huge.csv, line 2", "pitch_deg"]);
+    expect(
+        &["identify", "decay", &huge],
+        2,
+        &["huge.csv, line 2", "pitch_deg"],
+    );
     let out = t.path("mb");
     expect(
-        &["measured", "bifurcation", &huge, "--speed", "10", "--out", &out],
+        &[
+            "measured",
+            "bifurcation",
+            &huge,
+            "--speed",
+            "10",
+            "--out",
+            &out,
+        ],
         2,
         &["huge.csv"],
     );
@@ -219,7 +283,9 @@ fn degenerate_measured_signals_end_with_a_clear_error() {
     );
     let out = t.path("sp");
     expect(
-        &["identify", "spring", &spring, "--x", "theta", "--f", "moment", "--out", &out],
+        &[
+            "identify", "spring", &spring, "--x", "theta", "--f", "moment", "--out", &out,
+        ],
         2,
         &["spring.csv", "moment"],
     );
@@ -238,7 +304,11 @@ fn degenerate_measured_signals_end_with_a_clear_error() {
         }
     }
     let bad = t.file("bad.csv", &s);
-    expect(&["identify", "decay", &bad], 2, &["bad.csv, line 3", "200 of 300 rows"]);
+    expect(
+        &["identify", "decay", &bad],
+        2,
+        &["bad.csv, line 3", "200 of 300 rows"],
+    );
 }
 
 #[test]
@@ -246,17 +316,40 @@ fn unbounded_inputs_are_refused_up_front() {
     #[cfg(unix)]
     expect(&["flutter", "/dev/zero"], 2, &["/dev/zero", "input limit"]);
     expect(
-        &["simulate", "--speed", "14", "--duration", "100000", "--dt", "0.001", "--json"],
+        &[
+            "simulate",
+            "--speed",
+            "14",
+            "--duration",
+            "100000",
+            "--dt",
+            "0.001",
+            "--json",
+        ],
         2,
         &["work budget", "`duration`"],
     );
     let t = Tmp::new("budget");
     for d in ["1e9", "1e308"] {
         let out = t.path("r");
-        expect(&["reproduce", "--duration", d, "--out", &out], 2, &["duration"]);
+        expect(
+            &["reproduce", "--duration", d, "--out", &out],
+            2,
+            &["duration"],
+        );
     }
     expect(
-        &["pitching", "--mach", "0.3", "--k", "1e-9", "--mean", "10", "--amplitude", "5"],
+        &[
+            "pitching",
+            "--mach",
+            "0.3",
+            "--k",
+            "1e-9",
+            "--mean",
+            "10",
+            "--amplitude",
+            "5",
+        ],
         2,
         &["motion.reduced_frequency"],
     );
@@ -275,15 +368,36 @@ fn memory_is_flat_in_simulated_time() {
 #[test]
 fn undefined_quantities_are_omitted_and_outputs_are_finite() {
     let r = run(&[
-        "pitching", "--mach", "0.3", "--k", "0.1", "--mean", "10", "--amplitude", "0", "--json",
+        "pitching",
+        "--mach",
+        "0.3",
+        "--k",
+        "0.1",
+        "--mean",
+        "10",
+        "--amplitude",
+        "0",
+        "--json",
     ]);
     assert_eq!(r.code, 0, "{}", r.stderr);
-    assert!(!r.stdout.contains("null") && !r.stdout.contains("NaN"), "{}", r.stdout);
+    assert!(
+        !r.stdout.contains("null") && !r.stdout.contains("NaN"),
+        "{}",
+        r.stdout
+    );
     let v: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
     assert!(v["summary"].get("pitch_damping").is_none());
     let t = Tmp::new("repro");
     let out = t.path("r");
-    let r = run(&["reproduce", "--speed-step", "5", "--duration", "2", "--out", &out]);
+    let r = run(&[
+        "reproduce",
+        "--speed-step",
+        "5",
+        "--duration",
+        "2",
+        "--out",
+        &out,
+    ]);
     assert!(matches!(r.code, 0 | 2 | 3), "{}", r.stderr);
     if r.code == 0 {
         for f in ["report.html", "summary.json", "checks.md"] {
@@ -309,7 +423,10 @@ fn malformed_case_files_are_refused() {
     let f = t.file("lin2.toml", &lin_only);
     expect(&["case", "check", &f], 2, &["pitch_spring.bogus"]);
     for (name, line) in [
-        ("d3.toml", "damping = [[1.0, 0.0, 9.0], [0.0, 1.0, 9.0], [9.0, 9.0, 9.0]]"),
+        (
+            "d3.toml",
+            "damping = [[1.0, 0.0, 9.0], [0.0, 1.0, 9.0], [9.0, 9.0, 9.0]]",
+        ),
         ("rag.toml", "damping = [[1.0], [0.0, 1.0]]"),
     ] {
         let f = t.file(name, &replace_line(&b, "damping", line));
@@ -317,7 +434,10 @@ fn malformed_case_files_are_refused() {
     }
     // A positional [simulation] array.
     let start = b.find("[simulation]").unwrap();
-    let end = b[start..].find("[flutter]").map(|e| start + e).unwrap_or(b.len());
+    let end = b[start..]
+        .find("[flutter]")
+        .map(|e| start + e)
+        .unwrap_or(b.len());
     let pos = format!(
         "simulation = [0.5, 0.25, 1, 0.5, 7, 8, 9]\n{}{}",
         &b[..start],
@@ -353,7 +473,16 @@ fn unresolvable_steps_are_refused_never_a_confident_wrong_class() {
         );
     }
     // Within the bound the LCO is found.
-    let r = run(&["simulate", "--speed", "14", "--duration", "60", "--dt", "0.008", "--json"]);
+    let r = run(&[
+        "simulate",
+        "--speed",
+        "14",
+        "--duration",
+        "60",
+        "--dt",
+        "0.008",
+        "--json",
+    ]);
     assert_eq!(r.code, 0, "{}", r.stderr);
     let v: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
     assert_eq!(v["response"], "lco", "{}", r.stdout);
@@ -363,9 +492,21 @@ fn unresolvable_steps_are_refused_never_a_confident_wrong_class() {
 fn out_naming_a_file_says_not_a_directory_and_nothing_half_written_stays() {
     let t = Tmp::new("out");
     let f = t.file("existing", "x");
-    expect(&["simulate", "--speed", "14", "--out", &f], 2, &["not a directory"]);
+    expect(
+        &["simulate", "--speed", "14", "--out", &f],
+        2,
+        &["not a directory"],
+    );
     let out = t.path("o");
-    let r = run(&["simulate", "--speed", "14", "--duration", "2", "--out", &out]);
+    let r = run(&[
+        "simulate",
+        "--speed",
+        "14",
+        "--duration",
+        "2",
+        "--out",
+        &out,
+    ]);
     assert_eq!(r.code, 0, "{}", r.stderr);
     let names: Vec<String> = std::fs::read_dir(&out)
         .unwrap()

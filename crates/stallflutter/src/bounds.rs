@@ -43,6 +43,7 @@ const fn b(
 }
 
 /// Every bound. Case-file fields by their dotted path; then the arguments of the commands.
+#[rustfmt::skip]
 pub const BOUNDS: &[Bound] = &[
     // [structure]
     b("structure.chord_m", 1e-3, 100.0, "m", "section models to blade sections"),
@@ -227,11 +228,17 @@ mod tests {
             "pitch_spring.coefficients"
         );
         let e = check("structure.chord_m", 5e-324).unwrap_err().to_string();
-        assert!(e.contains("structure.chord_m") && e.contains("4.94066e-324"), "{e}");
+        assert!(
+            e.contains("structure.chord_m") && e.contains("4.94066e-324"),
+            "{e}"
+        );
         assert!(check("flow.density_kg_m3", 1e308).is_err());
         assert!(check("flow.density_kg_m3", 1.2).is_ok());
         for b in BOUNDS {
-            assert!(b.min <= b.max && b.min.is_finite() && b.max.is_finite(), "{b:?}");
+            assert!(
+                b.min <= b.max && b.min.is_finite() && b.max.is_finite(),
+                "{b:?}"
+            );
         }
     }
 

@@ -6,8 +6,8 @@
 //! (1e7 steps) is 5-10 s of CPU for one simulation and [`MAX_STEPS_PER_COMMAND`]
 //! (1e9 steps) about 10 minutes of CPU for a whole sweep or reproduction.
 
-use crate::integrate::SimOptions;
 use crate::error::num;
+use crate::integrate::SimOptions;
 use crate::{Error, Result};
 
 /// Largest number of time steps of one simulation.

@@ -952,7 +952,10 @@ fn check_toml_shape(t: &toml::Table) -> Result<()> {
         v.as_table().ok_or_else(|| {
             Error::invalid(
                 field,
-                format!("must be a table ([{field}] with named keys), got {}", v.type_str()),
+                format!(
+                    "must be a table ([{field}] with named keys), got {}",
+                    v.type_str()
+                ),
             )
         })
     }

@@ -696,19 +696,25 @@ pub fn run_pitching<A: AeroModel>(
             },
         );
         if let Err(stop) = res {
-            return Err(Error::numerical("prescribed motion", format!(
-                "non-finite aerodynamic state in cycle {} at phase {:.2} deg",
-                cycles + 1,
-                kin.phase(stop.t).to_degrees()
-            )));
+            return Err(Error::numerical(
+                "prescribed motion",
+                format!(
+                    "non-finite aerodynamic state in cycle {} at phase {:.2} deg",
+                    cycles + 1,
+                    kin.phase(stop.t).to_degrees()
+                ),
+            ));
         }
         if sampled && cur.len() != nsteps + 1 {
-            return Err(Error::numerical("prescribed motion", format!(
-                "cycle {} has {} samples instead of {}",
-                cycles + 1,
-                cur.len(),
-                nsteps + 1
-            )));
+            return Err(Error::numerical(
+                "prescribed motion",
+                format!(
+                    "cycle {} has {} samples instead of {}",
+                    cycles + 1,
+                    cur.len(),
+                    nsteps + 1
+                ),
+            ));
         }
         cycles += 1;
         if sampled && !prev.is_empty() {
@@ -739,7 +745,10 @@ pub fn run_pitching<A: AeroModel>(
         let n = aero.n_states();
         st.advance_to(seconds, |x| x[..n].iter().all(|v| v.is_finite()), |_| {})
             .map_err(|_| {
-                Error::numerical("prescribed motion", "non-finite aerodynamic state after the last cycle")
+                Error::numerical(
+                    "prescribed motion",
+                    "non-finite aerodynamic state after the last cycle",
+                )
             })?;
     }
     let summary = summarize(&cur[..nsteps], motion);

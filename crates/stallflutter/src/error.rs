@@ -128,8 +128,8 @@ pub fn tidy_numbers(msg: &str) -> String {
     let mut out = String::with_capacity(msg.len());
     let mut i = 0;
     while i < b.len() {
-        let starts = b[i].is_ascii_digit()
-            || (b[i] == b'-' && i + 1 < b.len() && b[i + 1].is_ascii_digit());
+        let starts =
+            b[i].is_ascii_digit() || (b[i] == b'-' && i + 1 < b.len() && b[i + 1].is_ascii_digit());
         let after_word = i > 0 && (b[i - 1].is_ascii_alphanumeric() || b[i - 1] == b'_');
         if starts && !after_word {
             let mut j = i + 1;
@@ -248,7 +248,10 @@ pub fn num(v: f64) -> String {
     }
     let a = v.abs();
     if (1e-4..1e6).contains(&a) {
-        let s = format!("{v:.prec$}", prec = (5 - a.log10().floor() as i32).max(0) as usize);
+        let s = format!(
+            "{v:.prec$}",
+            prec = (5 - a.log10().floor() as i32).max(0) as usize
+        );
         if s.contains('.') {
             s.trim_end_matches('0').trim_end_matches('.').to_string()
         } else {
@@ -288,7 +291,10 @@ pub(crate) fn check_positive(field: &str, v: f64) -> Result<()> {
     if v > 0.0 {
         Ok(())
     } else {
-        Err(Error::invalid(field, format!("must be > 0, got {}", num(v))))
+        Err(Error::invalid(
+            field,
+            format!("must be > 0, got {}", num(v)),
+        ))
     }
 }
 
@@ -310,7 +316,10 @@ mod tests {
 
     #[test]
     fn long_numbers_in_messages_are_shortened() {
-        let long = format!("invalid type: floating point `{:.1}`, frame_10022 ok", 1e300);
+        let long = format!(
+            "invalid type: floating point `{:.1}`, frame_10022 ok",
+            1e300
+        );
         let t = tidy_numbers(&long);
         assert_eq!(t, "invalid type: floating point `1e300`, frame_10022 ok");
         assert_eq!(tidy_numbers("-0.000000000000000000001 deg"), "-1e-21 deg");

@@ -28,7 +28,11 @@ pub fn check_record<T: Serialize + ?Sized>(what: &str, value: &T) -> Result<()> 
         None => Ok(()),
         Some((path, _)) => Err(Error::NonFinite {
             what: what.to_string(),
-            path: if path.is_empty() { "value".into() } else { path },
+            path: if path.is_empty() {
+                "value".into()
+            } else {
+                path
+            },
         }),
     }
 }
@@ -343,9 +347,15 @@ mod tests {
         assert!(check_record("test", &r).is_ok());
         r.inner.v[1][0] = f64::NAN;
         let e = check_record("test record", &r).unwrap_err().to_string();
-        assert!(e.contains("inner.v[1][0]") && e.contains("test record"), "{e}");
+        assert!(
+            e.contains("inner.v[1][0]") && e.contains("test record"),
+            "{e}"
+        );
         r.inner.v[1][0] = 0.0;
         r.inner.o = Some(f64::INFINITY);
-        assert!(check_record("t", &r).unwrap_err().to_string().contains("inner.o"));
+        assert!(check_record("t", &r)
+            .unwrap_err()
+            .to_string()
+            .contains("inner.o"));
     }
 }

@@ -12,6 +12,12 @@
 //! ([`records`]), so the two front ends are equal by construction; work budgets are checked up
 //! front ([`budget`]).
 //!
+//! Every input ends (`docs/reliability.md`): every number of a case and every argument is
+//! checked against its plausible range before any numerics ([`bounds`]); files are read
+//! through one size-limited reader ([`input`]); errors are typed, with exit codes
+//! ([`Error::exit_code`]); every record is checked for non-finite numbers before it is
+//! serialised ([`finite`]); long computations stop on request ([`interrupt`]).
+//!
 //! ```
 //! use stallflutter::{Case, Model};
 //!

@@ -107,6 +107,8 @@ impl Settings {
                 ))
             }
         };
+        crate::bounds::check("settings.speed_step_m_s", self.speed_step_m_s)?;
+        crate::bounds::check("settings.duration_s", self.duration_s)?;
         pos("speed_min_m_s", self.speed_min_m_s, 0.1)?;
         pos("speed_step_m_s", self.speed_step_m_s, 0.01)?;
         pos("duration_s", self.duration_s, 2.0)?;
@@ -1238,12 +1240,12 @@ pub fn readings(
                 Error::numerical(
                     "readings study",
                     format!(
-                    "reading {} / {} / {} / {}: {e}",
-                    serde_name(&conv.plunge_length),
-                    serde_name(&conv.plunge_stiffness),
-                    serde_name(&conv.damping),
-                    conv.pitch_spring_reference.as_str()
-                ),
+                        "reading {} / {} / {} / {}: {e}",
+                        serde_name(&conv.plunge_length),
+                        serde_name(&conv.plunge_stiffness),
+                        serde_name(&conv.damping),
+                        conv.pitch_spring_reference.as_str()
+                    ),
                 )
             })?;
             progress.tick();

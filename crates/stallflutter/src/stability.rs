@@ -140,9 +140,10 @@ fn newton<A: AeroModel>(
         }
         let j = jacobian(sys, &y, mode, Branch::AsWritten);
         let rhs = DVector::from_iterator(n, f[..n].iter().map(|v| -v));
-        let dx = j.lu().solve(&rhs).ok_or_else(|| {
-            Error::numerical("equilibrium Newton", "singular Jacobian")
-        })?;
+        let dx = j
+            .lu()
+            .solve(&rhs)
+            .ok_or_else(|| Error::numerical("equilibrium Newton", "singular Jacobian"))?;
         let mut step = 1.0;
         loop {
             let mut yt = y;
@@ -165,7 +166,10 @@ fn newton<A: AeroModel>(
         Ok((y, 50))
     } else {
         Err(Error::NoConvergence {
-            procedure: format!("equilibrium Newton at U = {} m/s", crate::error::num(sys.speed)),
+            procedure: format!(
+                "equilibrium Newton at U = {} m/s",
+                crate::error::num(sys.speed)
+            ),
             iterations: 50,
             residual: r,
         })

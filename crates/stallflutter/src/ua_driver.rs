@@ -817,7 +817,10 @@ pub fn run_aero_model<A: crate::aero::AeroModel>(
             l.cm,
         ];
         if row.iter().any(|v| !v.is_finite()) {
-            return Err(Error::numerical("UnsteadyAero driver", format!("non-finite loads at t = {tk} s")));
+            return Err(Error::numerical(
+                "UnsteadyAero driver",
+                format!("non-finite loads at t = {tk} s"),
+            ));
         }
         rows.push(row);
     }

@@ -281,7 +281,10 @@ impl PkSection {
         if up.len() < 2 {
             return Err(Error::numerical(
                 "p-k method",
-                format!("fewer than two oscillatory modes at the start of the sweep ({} m/s)", crate::error::num(u)),
+                format!(
+                    "fewer than two oscillatory modes at the start of the sweep ({} m/s)",
+                    crate::error::num(u)
+                ),
             ));
         }
         up.iter().map(|&g| self.mode(u, g).map(|r| r.p)).collect()
@@ -294,7 +297,10 @@ fn poly_roots4(coef: &[C64]) -> Result<[C64; 4]> {
     let n = 4;
     let lead = coef[n];
     if lead.norm() == 0.0 || !lead.norm().is_finite() {
-        return Err(Error::numerical("p-k method", "degenerate characteristic polynomial"));
+        return Err(Error::numerical(
+            "p-k method",
+            "degenerate characteristic polynomial",
+        ));
     }
     let c: Vec<C64> = coef.iter().map(|v| v / lead).collect();
     let eval = |z: C64| {

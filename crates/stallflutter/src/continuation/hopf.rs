@@ -152,7 +152,10 @@ pub(crate) fn eigenvector(j: &DMatrix<f64>, lambda: Complex<f64>) -> Result<Vec<
             .ok_or_else(|| Error::numerical("Hopf eigenvector", "singular matrix"))?;
         let nrm = w.iter().map(|c| c.norm_sqr()).sum::<f64>().sqrt();
         if !(nrm.is_finite() && nrm > 0.0) {
-            return Err(Error::numerical("Hopf eigenvector", "inverse iteration failed"));
+            return Err(Error::numerical(
+                "Hopf eigenvector",
+                "inverse iteration failed",
+            ));
         }
         v = w / Complex::new(nrm, 0.0);
     }

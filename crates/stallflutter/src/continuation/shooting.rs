@@ -387,7 +387,10 @@ pub(crate) fn tangent(
         .ok_or_else(|| Error::numerical("continuation tangent", "singular tangent system"))?;
     let nrm = wnorm(&t, w);
     if !(nrm.is_finite() && nrm > 0.0) {
-        return Err(Error::numerical("continuation tangent", "degenerate tangent"));
+        return Err(Error::numerical(
+            "continuation tangent",
+            "degenerate tangent",
+        ));
     }
     Ok(t / nrm)
 }
