@@ -123,7 +123,7 @@ pub const BOUNDS: &[Bound] = &[
     b("flutter.tolerance_m_s", 1e-10, 10.0, "m/s", "Brent tolerance"),
     b("flutter.kink_tolerance_m_s", 1e-10, 100.0, "m/s", "kink spread"),
     // Arguments of the commands (CLI flags, Python arguments).
-    b("speed", 1e-3, 1e4, "m/s", "--speed, airspeeds of sweeps and ranges"),
+    b("speed", 1e-6, 1e4, "m/s", "--speed, airspeeds of sweeps and ranges"),
     b("reduced_velocity", 1e-4, 1e4, "-", "--reduced-velocity U / (b w_t)"),
     b("preset", -80.0, 80.0, "deg", "--preset"),
     b("duration", 1e-3, 1e6, "s", "--duration"),

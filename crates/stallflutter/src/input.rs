@@ -14,16 +14,18 @@ use std::path::Path;
 pub const MAX_INPUT_BYTES: u64 = 64 * 1024 * 1024;
 
 /// The text of `path`: at most [`MAX_INPUT_BYTES`], UTF-8, a leading byte-order mark
-/// removed. A file that cannot be opened or read is an [`Error::Io`]; a file above the limit
+/// removed. An input file that does not exist or cannot be opened, a file above the limit
 /// (also an endless device such as `/dev/zero`), a folder or text that is not UTF-8 is an
-/// [`Error::Parse`] naming the file.
+/// [`Error::Parse`] naming the file (a bad input file: exit code 2); a read that fails
+/// midway is an [`Error::Io`] (exit code 4).
 pub fn read_text(path: &Path) -> Result<String> {
     let name = path.display().to_string();
-    let meta = std::fs::metadata(path).map_err(|e| Error::io(path, e))?;
+    let cannot = |e: std::io::Error| Error::parse(name.clone(), format!("cannot read: {e}"));
+    let meta = std::fs::metadata(path).map_err(cannot)?;
     if meta.is_dir() {
         return Err(Error::parse(name, "is a folder, not a file"));
     }
-    let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
+    let file = std::fs::File::open(path).map_err(cannot)?;
     let mut bytes = Vec::new();
     file.take(MAX_INPUT_BYTES + 1)
         .read_to_end(&mut bytes)
@@ -79,7 +81,7 @@ mod tests {
         let e = read_text(&dir).unwrap_err();
         assert_eq!(e.exit_code(), 2, "{e}");
         let e = read_text(&dir.join("missing")).unwrap_err();
-        assert_eq!(e.exit_code(), 4, "{e}");
+        assert_eq!(e.exit_code(), 2, "{e}");
         assert!(e.to_string().contains("missing"), "{e}");
         std::fs::write(&f, b"ok\n\xff\xfe").unwrap();
         let e = read_text(&f).unwrap_err().to_string();
