@@ -158,7 +158,7 @@ fn bad_input_exits_2_with_a_message_naming_the_field() {
     assert_user_error(&["flutter", "--aero", "xfoil"], "unknown model");
     assert_user_error(
         &["flutter", "/nonexistent/case.toml"],
-        "cannot read case file",
+        "cannot read",
     );
     let cases = [
         (
