@@ -74,7 +74,7 @@ fn mutate(text: &str, kind: u8, at: Index, v: Index, sep: char) -> String {
     let mut out: Vec<String> = lines.iter().map(|s| s.to_string()).collect();
     match kind % 9 {
         // Replace a value (TOML `key = value`, or a CSV / whitespace-separated cell).
-        0 | 1 | 2 => {
+        0..=2 => {
             let l = &lines[i];
             if sep == '=' {
                 if let Some((k, _)) = l.split_once('=') {
@@ -129,7 +129,7 @@ fn mutate(text: &str, kind: u8, at: Index, v: Index, sep: char) -> String {
 fn typed(e: &Error) -> Result<(), TestCaseError> {
     let msg = e.to_string();
     prop_assert!(!msg.is_empty());
-    prop_assert!(matches!(e.exit_code(), 2 | 3 | 4), "{msg}");
+    prop_assert!(matches!(e.exit_code(), 2..=4), "{msg}");
     prop_assert!(msg.len() < 2000, "message too long: {msg}");
     prop_assert!(!msg.contains("000000000000000000000"), "{msg}");
     Ok(())

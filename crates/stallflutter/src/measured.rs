@@ -715,7 +715,7 @@ pub fn identify_modes(
         })?;
     let s = &svd.singular_values;
     let r_needed = (2 * n_modes).min(s.len());
-    if s.is_empty() || !(s[0] > 0.0) || s[r_needed - 1] <= 1e-12 * s[0] {
+    if s.is_empty() || s[0].is_nan() || s[0] <= 0.0 || s[r_needed - 1] <= 1e-12 * s[0] {
         return Err(Error::invalid(
             "signals",
             format!(
