@@ -156,10 +156,7 @@ fn bad_input_exits_2_with_a_message_naming_the_field() {
     assert_user_error(&["reproduce", "--duration", "1"], "settings.duration_s");
     assert_user_error(&["simulate"], "required");
     assert_user_error(&["flutter", "--aero", "xfoil"], "unknown model");
-    assert_user_error(
-        &["flutter", "/nonexistent/case.toml"],
-        "cannot read",
-    );
+    assert_user_error(&["flutter", "/nonexistent/case.toml"], "cannot read");
     let cases = [
         (
             "mass",
