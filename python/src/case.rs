@@ -79,6 +79,10 @@ impl PyCase {
         // The OSError Python's open() would raise, then the library's reader (size limit,
         // UTF-8, byte-order mark).
         std::fs::File::open(&path).map_err(|e| os_error(py, &e, &shown))?;
+        if path.is_dir() {
+            // EISDIR: IsADirectoryError, as open() would raise for reading.
+            return Err(os_error(py, &std::io::Error::from_raw_os_error(21), &shown));
+        }
         let text = stallflutter::input::read_text(&path).map_err(|e| match e {
             Error::Parse { message, .. } => schema_err(py, format!("{shown}: {message}"), None),
             e => case_err(py, e),

@@ -65,6 +65,10 @@ fn pick(
 fn read_frame(py: Python<'_>, path: &Path) -> PyResult<MeasuredFrame> {
     let shown = path.display().to_string();
     std::fs::File::open(path).map_err(|e| os_error(py, &e, &shown))?;
+    if path.is_dir() {
+        // EISDIR: IsADirectoryError, as open() would raise for reading.
+        return Err(os_error(py, &std::io::Error::from_raw_os_error(21), &shown));
+    }
     let text = stallflutter::input::read_text(path).map_err(|e| match e {
         Error::Parse { message, .. } => {
             run_err_prefixed(py, Error::invalid("compare", message), Some(&shown))

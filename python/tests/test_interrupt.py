@@ -13,7 +13,7 @@ import time
 import pytest
 
 CALLS = {
-    "simulate": "case.simulate(15.5, duration_s=30000.0)",
+    "simulate": "case.simulate(15.5, duration_s=9500.0)",
     "sweep": "case.sweep([10.0 + 0.05 * i for i in range(200)], duration_s=200.0)",
     "reproduce": "sf.reproduce(duration_s=200.0)",
     "continuation": "case.continuation(speeds=(5.0, 40.0), max_points=400)",

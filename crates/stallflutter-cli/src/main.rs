@@ -358,14 +358,14 @@ pub(crate) fn load_case(path: Option<&Path>) -> Result<Case> {
         None => Ok(Case::dos_santos_2017()),
         Some(p) => {
             // Reads the case's [aero.polar] file relative to the case file, too.
-            Case::from_toml_file(p).map_err(|e| match e {
-                // Invalid values: the message names the file too.
-                stallflutter::Error::Invalid { field, reason } => stallflutter::Error::Invalid {
-                    field,
-                    reason: format!("{reason} (in {})", p.display()),
+            // `path: message` for values (the Python bindings prefix the same way); parse and
+            // read errors name the file already. The exit code stays the library error's.
+            Case::from_toml_file(p).map_err(|e| {
+                if e.field().is_some() {
+                    anyhow::Error::from(e).context(p.display().to_string())
+                } else {
+                    e.into()
                 }
-                .into(),
-                e => e.into(),
             })
         }
     }

@@ -255,7 +255,7 @@ fn degenerate_measured_signals_end_with_a_clear_error() {
     expect(
         &["identify", "decay", &huge],
         2,
-        &["huge.csv, line 2", "pitch_deg"],
+        &["huge.csv: line 2", "pitch_deg"],
     );
     let out = t.path("mb");
     expect(
@@ -307,7 +307,7 @@ fn degenerate_measured_signals_end_with_a_clear_error() {
     expect(
         &["identify", "decay", &bad],
         2,
-        &["bad.csv, line 3", "200 of 300 rows"],
+        &["bad.csv: line 3", "200 of 300 rows"],
     );
 }
 

@@ -746,7 +746,7 @@ impl Case {
 
     /// Parse and validate a case from TOML text.
     pub fn from_toml_str(text: &str) -> Result<Self> {
-        Self::from_toml_named(text, "case")
+        Self::from_toml_named(text, "case file")
     }
 
     /// As [`Case::from_toml_str`], parse errors naming `file`.
@@ -766,11 +766,6 @@ impl Case {
 
     /// Check every value; the error names the field and the reason.
     pub fn validate(&self) -> Result<()> {
-        // Every number of the case against its plausibility bound (crate::bounds), before
-        // anything else looks at the values.
-        for (path, v) in crate::finite::numbers(self) {
-            crate::bounds::check(&path, v)?;
-        }
         if let Some(sec) = &self.section {
             sec.validate()?;
         }
@@ -820,20 +815,6 @@ impl Case {
         s.plunge_spring.validate("structure.plunge_spring")?;
         check_positive("flow.density_kg_m3", self.flow.density_kg_m3)?;
         check_positive("flow.speed_of_sound_m_s", self.flow.speed_of_sound_m_s)?;
-        let b = 0.5 * s.chord_m;
-        let mu = s.airfoil_mass_kg / (std::f64::consts::PI * self.flow.density_kg_m3 * b * b);
-        if !(MASS_RATIO_RANGE.0..=MASS_RATIO_RANGE.1).contains(&mu) {
-            return Err(Error::invalid(
-                "structure.airfoil_mass_kg",
-                format!(
-                    "the mass ratio m_a / (pi rho b^2) = {} is outside the plausible range \
-                     [{}, {}] (airfoil mass, density and chord together)",
-                    crate::error::num(mu),
-                    crate::error::num(MASS_RATIO_RANGE.0),
-                    crate::error::num(MASS_RATIO_RANGE.1)
-                ),
-            ));
-        }
         self.aero
             .beddoes_leishman
             .validate("aero.beddoes_leishman")?;
@@ -938,6 +919,26 @@ impl Case {
             return Err(Error::invalid(
                 "flutter.speed_max_m_s",
                 "must stay below Mach 0.7 (the BL indicial model is subsonic)",
+            ));
+        }
+        // Then every number of the case against its plausibility bound (crate::bounds),
+        // before any numerics, and the derived mass ratio.
+        for (path, v) in crate::finite::numbers(self) {
+            crate::bounds::check(&path, v)?;
+        }
+        let s = &self.structure;
+        let b = 0.5 * s.chord_m;
+        let mu = s.airfoil_mass_kg / (std::f64::consts::PI * self.flow.density_kg_m3 * b * b);
+        if !(MASS_RATIO_RANGE.0..=MASS_RATIO_RANGE.1).contains(&mu) {
+            return Err(Error::invalid(
+                "structure.airfoil_mass_kg",
+                format!(
+                    "the mass ratio m_a / (pi rho b^2) = {} is outside the plausible range \
+                     [{}, {}] (airfoil mass, density and chord together)",
+                    crate::error::num(mu),
+                    crate::error::num(MASS_RATIO_RANGE.0),
+                    crate::error::num(MASS_RATIO_RANGE.1)
+                ),
             ));
         }
         Ok(())

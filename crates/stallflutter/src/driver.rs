@@ -84,9 +84,6 @@ pub struct PitchingMotion {
 impl PitchingMotion {
     /// Check the motion; errors name `motion.<field>`.
     pub fn validate(&self) -> Result<()> {
-        for (path, v) in crate::finite::numbers(self) {
-            crate::bounds::check(&format!("motion.{path}"), v)?;
-        }
         check_finite("motion.mean_deg", self.mean_deg)?;
         check_finite("motion.amplitude_deg", self.amplitude_deg)?;
         check_finite("motion.reduced_frequency", self.reduced_frequency)?;
@@ -114,6 +111,10 @@ impl PitchingMotion {
                     self.axis
                 ),
             ));
+        }
+        // Then the plausibility bounds (crate::bounds) of every field.
+        for (path, v) in crate::finite::numbers(self) {
+            crate::bounds::check(&format!("motion.{path}"), v)?;
         }
         Ok(())
     }

@@ -89,8 +89,8 @@ impl Error {
                 line,
                 message,
             } => format!(
-                "{file}{}: {message}",
-                line.map(|l| format!(", line {l}")).unwrap_or_default()
+                "{file}: {}{message}",
+                line.map(|l| format!("line {l}: ")).unwrap_or_default()
             ),
             Error::Budget { field, reason } => format!("work budget: `{field}`: {reason}"),
             Error::NoConvergence {
@@ -345,6 +345,6 @@ mod tests {
             line: Some(3),
             message: "bad".into(),
         };
-        assert_eq!(e.to_string(), "a.csv, line 3: bad");
+        assert_eq!(e.to_string(), "a.csv: line 3: bad");
     }
 }

@@ -44,7 +44,7 @@ pub fn read_text(path: &Path) -> Result<String> {
         Error::Parse {
             line: Some(e.as_bytes()[..at].iter().filter(|&&b| b == b'\n').count() + 1),
             file: name.clone(),
-            message: "not UTF-8 text".into(),
+            message: "not valid UTF-8 text".into(),
         }
     })?;
     Ok(strip_bom(&text).to_string())

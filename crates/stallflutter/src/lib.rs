@@ -146,7 +146,12 @@ impl Model {
     }
 
     fn check_speed(&self, speed: f64) -> Result<()> {
-        bounds::check("speed", speed)?;
+        if !(speed.is_finite() && speed > 0.0) {
+            return Err(Error::invalid(
+                "speed",
+                format!("airspeed must be > 0 m/s, got {}", error::num(speed)),
+            ));
+        }
         let a = self.case.flow.speed_of_sound_m_s;
         if speed >= 0.7 * a {
             return Err(Error::invalid(
@@ -158,7 +163,7 @@ impl Model {
                 ),
             ));
         }
-        Ok(())
+        bounds::check("speed", speed)
     }
 
     /// The aeroelastic system at airspeed `speed` (m/s) and preset `preset_deg` (deg).
@@ -320,6 +325,8 @@ impl Model {
     /// Time simulation at `speed` (m/s) and `preset_deg` (deg).
     pub fn simulate(&self, speed: f64, preset_deg: f64, opt: &SimOptions) -> Result<Simulation> {
         budget::check_run(opt)?;
+        self.check_speed(speed)?;
+        check_preset(preset_deg)?;
         self.check_resolution(speed, opt)?;
         interrupt::check()?;
         let sys = self.system(speed, preset_deg)?;
@@ -503,15 +510,16 @@ impl Model {
             }
             self.check_speed(u)?;
         }
-        if let Some(&u) = opt.speeds.iter().max_by(|a, b| a.total_cmp(b)) {
-            self.check_resolution(u, &opt.sim)?;
-        }
         for &p in &opt.presets {
             check_preset(p)?;
         }
         self.time_domain()?;
         let runs = opt.speeds.len() * opt.presets.len() * opt.branches.len();
-        budget::check_command("sweep", runs, &opt.sim)
+        budget::check_command("sweep", runs, &opt.sim)?;
+        match opt.speeds.iter().max_by(|a, b| a.total_cmp(b)) {
+            Some(&u) => self.check_resolution(u, &opt.sim),
+            None => Ok(()),
+        }
     }
 
     /// Bifurcation diagram(s) ([`sweep::sweep`]) after [`Model::check_sweep`]; `tick` is called
@@ -587,6 +595,15 @@ impl Model {
 
 /// A preset (deg) must be finite and within (-90, 90) deg.
 fn check_preset(preset_deg: f64) -> Result<()> {
+    if !(preset_deg.is_finite() && preset_deg.abs() < 90.0) {
+        return Err(Error::invalid(
+            "preset",
+            format!(
+                "preset must be within (-90, 90) deg, got {}",
+                error::num(preset_deg)
+            ),
+        ));
+    }
     bounds::check("preset", preset_deg)
 }
 
