@@ -55,15 +55,21 @@ pub fn strip_bom(text: &str) -> &str {
     text.strip_prefix('\u{feff}').unwrap_or(text)
 }
 
-/// A TOML error as an [`Error::Parse`] of `file` with the line of the offending span.
+/// A TOML error of a case file as an [`Error::Parse`] of `file` with the line of the
+/// offending span (`file` is `case file` for text without a file).
 pub fn toml_error(file: &str, text: &str, e: &toml::de::Error) -> Error {
     let line = e
         .span()
         .map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1);
+    let m = e.message().trim();
     Error::Parse {
         file: file.to_string(),
         line,
-        message: e.message().trim().to_string(),
+        message: if file == "case file" {
+            m.to_string()
+        } else {
+            format!("not a valid case file: {m}")
+        },
     }
 }
 
