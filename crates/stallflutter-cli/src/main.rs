@@ -27,6 +27,7 @@ macro_rules! outln {
 }
 
 mod continue_cmd;
+mod history;
 mod measured_cmd;
 mod output;
 mod pitching;
@@ -34,6 +35,7 @@ mod plots;
 mod polar_cmd;
 mod reproduce;
 mod ua_driver_cmd;
+mod vg_cmd;
 
 use output::{create_dir, print_json, write_csv, write_json};
 
@@ -57,7 +59,8 @@ enum Command {
     Flutter(FlutterArgs),
     /// Time simulation from an initial disturbance; summary of the settled response.
     Simulate(SimulateArgs),
-    /// Static equilibrium and eigenvalues (modal frequencies, damping ratios) at one airspeed.
+    /// Static equilibrium and eigenvalues (modal frequencies, damping ratios) at one airspeed;
+    /// with --speeds A:B:STEP, the V-g / V-f diagram (modes tracked over airspeed).
     Stability(StabilityArgs),
     /// Bifurcation diagram: settled response vs airspeed for each preset (up, down, fresh branches).
     Sweep(SweepArgs),
@@ -160,11 +163,26 @@ struct SimulateArgs {
 }
 
 #[derive(Args)]
+#[command(group(clap::ArgGroup::new("airspeed").required(true).args(["speed", "reduced_velocity", "speeds"])))]
 struct StabilityArgs {
     #[command(flatten)]
     common: Common,
-    #[command(flatten)]
-    point: Point,
+    /// Airspeed U (m/s).
+    #[arg(long, allow_negative_numbers = true)]
+    speed: Option<f64>,
+    /// Reduced velocity U / (b w_t).
+    #[arg(long, allow_negative_numbers = true)]
+    reduced_velocity: Option<f64>,
+    /// Preset angle (deg); default: the case's preset.
+    #[arg(long, allow_negative_numbers = true)]
+    preset: Option<f64>,
+    /// V-g / V-f diagram over the airspeeds A:B:STEP (m/s, 0 < A < B, inclusive): every
+    /// oscillatory mode tracked by eigenvector continuity, the flutter crossing marked.
+    #[arg(long, value_parser = vg_cmd::parse_speeds)]
+    speeds: Option<(f64, f64, f64)>,
+    /// With --speeds: write vg.csv, vg.json, vg.svg and vg.png into this folder.
+    #[arg(long)]
+    out: Option<PathBuf>,
 }
 
 #[derive(Args)]
@@ -497,6 +515,17 @@ fn simulate(a: SimulateArgs) -> Result<()> {
         s.cycles
     );
     outln!("  response           {}", s.response.as_str());
+    match s.response.as_str() {
+        "too-short" => outln!(
+            "  warning: fewer than {} cycles in the settled window: no class and no frequency; \
+             run longer (--duration)",
+            stallflutter::response::MIN_CYCLES
+        ),
+        "growing" | "settling" => outln!(
+            "  note: the envelope has not settled by the end of the run; run longer (--duration)"
+        ),
+        _ => {}
+    }
     outln!(
         "  pitch  (deg)       mean {:>9.4}   peak-to-peak {:>9.4}   [{:.4}, {:.4}]",
         s.pitch_mean_deg,
@@ -519,7 +548,10 @@ fn simulate(a: SimulateArgs) -> Result<()> {
         outln!("  growth rate (1/s)  {g:.5}");
     }
     if let Some(dir) = &a.out {
-        outln!("  wrote {}/timeseries.csv and summary.json", dir.display());
+        outln!(
+            "  wrote {}/timeseries.csv, timeseries.svg, timeseries.png and summary.json",
+            dir.display()
+        );
     }
     Ok(())
 }
@@ -544,13 +576,32 @@ fn write_outputs(dir: &Path, sim: &Simulation, summary: &SimulationRecord) -> Re
         rows.push(rec);
     }
     write_csv(&dir.join("timeseries.csv"), &header, &rows)?;
+    let label = format!(
+        ", U = {} m/s, preset {} deg",
+        summary.speed_m_s, summary.preset_deg
+    );
+    plots::save_sized(
+        &dir.join("timeseries"),
+        &history::history_panels(ts, &label),
+        1,
+        (900, 250),
+    )?;
     write_json(&dir.join("summary.json"), summary)
 }
 
 fn stability(a: StabilityArgs) -> Result<()> {
     let model = model(&a.common)?;
-    let speed = airspeed(&model, a.point.speed, a.point.reduced_velocity)?;
-    let preset = check_preset(a.point.preset.unwrap_or(model.case().structure.preset_deg))?;
+    let preset = check_preset(a.preset.unwrap_or(model.case().structure.preset_deg))?;
+    if let Some((lo, hi, step)) = a.speeds {
+        let rec = model.stability_sweep(&speed_range(lo, hi, step), preset)?;
+        return vg_cmd::report(&rec, a.out.as_deref(), a.common.json);
+    }
+    if a.out.is_some() {
+        return Err(user(
+            "--out writes the V-g diagram: it needs --speeds A:B:STEP",
+        ));
+    }
+    let speed = airspeed(&model, a.speed, a.reduced_velocity)?;
     let st = model.stability(speed, preset)?;
     crate::output::check(&st)?;
     if a.common.json {
