@@ -81,7 +81,7 @@ pub const BOUNDS: &[Bound] = &[
     b("section.zeta_alpha", 0.0, 10.0, "-", "pitch damping ratio"),
     b("section.preset_deg", -80.0, 80.0, "deg", "wind-off incidence"),
     // [flow]
-    b("flow.density_kg_m3", 1e-3, 2e3, "kg/m^3", "rarefied air to water"),
+    b("flow.density_kg_m3", 1e-12, 2e3, "kg/m^3", "vacuum limit to water"),
     b("flow.speed_of_sound_m_s", 50.0, 5e3, "m/s", "gases and liquids"),
     // [aero.beddoes_leishman]
     b("aero.beddoes_leishman.cn_alpha", 0.1, 20.0, "1/rad", "2 pi for a thin airfoil"),

@@ -19,8 +19,9 @@ pub const DOS_SANTOS_2017_TOML: &str = include_str!("../../../cases/dos-santos-2
 pub const NACA0012_M03_TOML: &str = include_str!("../../../cases/naca0012-m03.toml");
 
 /// Plausible range of the mass ratio `m_a / (pi rho b²)` (the paper's case: 28; a
-/// hydrofoil: about 1; a heavy wind-tunnel model in air: 1e4).
-pub const MASS_RATIO_RANGE: (f64, f64) = (1e-2, 1e7);
+/// hydrofoil: about 1; a heavy wind-tunnel model in air: 1e4; the wind-off limit of a V-g
+/// diagram at 1e-9 of the air density: 3e10).
+pub const MASS_RATIO_RANGE: (f64, f64) = (1e-2, 1e14);
 
 /// Largest number of airspeed steps of the flutter search (each an eigenvalue solve of the
 /// Jacobian, about 20 µs: 1e5 steps are about 2 s).
