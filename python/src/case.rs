@@ -76,11 +76,16 @@ impl PyCase {
     #[staticmethod]
     fn from_toml(py: Python<'_>, path: PathBuf) -> PyResult<Self> {
         let shown = path.display().to_string();
-        let text = std::fs::read_to_string(&path).map_err(|e| match e.kind() {
-            std::io::ErrorKind::InvalidData => {
-                schema_err(py, format!("{shown}: case file is not valid UTF-8"), None)
-            }
-            _ => os_error(py, &e, &shown),
+        // The OSError Python's open() would raise, then the library's reader (size limit,
+        // UTF-8, byte-order mark).
+        std::fs::File::open(&path).map_err(|e| os_error(py, &e, &shown))?;
+        if path.is_dir() {
+            // EISDIR: IsADirectoryError, as open() would raise for reading.
+            return Err(os_error(py, &std::io::Error::from_raw_os_error(21), &shown));
+        }
+        let text = stallflutter::input::read_text(&path).map_err(|e| match e {
+            Error::Parse { message, .. } => schema_err(py, format!("{shown}: {message}"), None),
+            e => case_err(py, e),
         })?;
         let mut case =
             Case::from_toml_str(&text).map_err(|e| toml_err(py, e, &text, Some(&shown)))?;
@@ -177,7 +182,8 @@ impl PyCase {
     ) -> PyResult<Bound<'py, PyAny>> {
         let m = model(py, &self.inner, aero)?;
         let p = preset(&self.inner, preset_deg);
-        let report = py.detach(|| m.flutter(p)).map_err(|e| run_err(py, e))?;
+        let report =
+            crate::errors::interruptible(py, || m.flutter(p)).map_err(|e| run_err(py, e))?;
         to_py(py, &report.record())
     }
 
@@ -227,13 +233,12 @@ impl PyCase {
         let opt = m
             .run_options(duration_s, dt_s)
             .map_err(|e| run_err(py, e))?;
-        let (sim, record) = py
-            .detach(|| {
-                let sim = m.simulate(speed, p, &opt)?;
-                let record = m.simulation_record(speed, p, &opt, &sim);
-                Ok::<_, Error>((sim, record))
-            })
-            .map_err(|e| run_err(py, e))?;
+        let (sim, record) = crate::errors::interruptible(py, || {
+            let sim = m.simulate(speed, p, &opt)?;
+            let record = m.simulation_record(speed, p, &opt, &sim);
+            Ok::<_, Error>((sim, record))
+        })
+        .map_err(|e| run_err(py, e))?;
         PySimulation::new(py, sim.series, to_py(py, &record)?)
     }
 
@@ -267,8 +272,7 @@ impl PyCase {
         let m = model(py, &self.inner, aero)?;
         let speed = airspeed(py, &m, speed_m_s, reduced_velocity)?;
         let p = preset(&self.inner, preset_deg);
-        let st = py
-            .detach(|| m.stability(speed, p))
+        let st = crate::errors::interruptible(py, || m.stability(speed, p))
             .map_err(|e| run_err(py, e))?;
         to_py(py, &st)
     }
@@ -606,7 +610,7 @@ fn schema_path(text: &str) -> Option<String> {
 /// error (unknown key, ...) `field` is the dotted path of the key, as for `Case.from_dict`.
 fn toml_err(py: Python<'_>, e: stallflutter::Error, text: &str, prefix: Option<&str>) -> PyErr {
     let path = match e {
-        stallflutter::Error::Parse(_) => schema_path(text),
+        stallflutter::Error::Parse { .. } => schema_path(text),
         _ => None,
     };
     let err = case_err_prefixed(py, e, prefix);

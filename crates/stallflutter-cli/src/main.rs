@@ -8,9 +8,23 @@ use stallflutter::paper::Settings;
 use stallflutter::records::SimulationRecord;
 use stallflutter::sweep::{speed_range, BranchKind, SweepOptions};
 use stallflutter::{AeroKind, Case, Model};
-use std::io::IsTerminal;
+use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+
+/// Print to the collected stdout ([`output::flush_stdout`] writes it at the end).
+macro_rules! out {
+    ($($t:tt)*) => { $crate::output::push(&format!($($t)*)) };
+}
+
+/// Print a line to the collected stdout.
+macro_rules! outln {
+    () => { $crate::output::push("\n") };
+    ($($t:tt)*) => {{
+        $crate::output::push(&format!($($t)*));
+        $crate::output::push("\n");
+    }};
+}
 
 mod continue_cmd;
 mod history;
@@ -272,27 +286,64 @@ pub(crate) fn user(msg: impl Into<String>) -> anyhow::Error {
     UserError(msg.into()).into()
 }
 
-fn main() -> ExitCode {
-    // Behave like a Unix filter: a closed pipe (`stallflutter ... | head`) ends the process
-    // quietly instead of panicking in println!.
-    #[cfg(unix)]
-    // SAFETY: restoring the default disposition of SIGPIPE before any thread is started.
-    unsafe {
-        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+/// Exit code of an error (README, `docs/reliability.md`): the library's scheme
+/// ([`stallflutter::Error::exit_code`]: 2 input, 3 numerical, 4 I/O, 130 interrupted), 2 for
+/// the CLI's own argument errors, 4 for any other I/O error, 1 for anything else (a bug).
+fn exit_code(e: &anyhow::Error) -> u8 {
+    if let Some(l) = e.downcast_ref::<stallflutter::Error>() {
+        return l.exit_code();
     }
-    let cli = Cli::parse();
-    match run(cli) {
-        Ok(()) => ExitCode::SUCCESS,
+    if e.downcast_ref::<UserError>().is_some() {
+        return stallflutter::error::EXIT_USER;
+    }
+    if e.chain()
+        .any(|c| c.downcast_ref::<std::io::Error>().is_some())
+    {
+        return stallflutter::error::EXIT_IO;
+    }
+    1
+}
+
+fn main() -> ExitCode {
+    // stdout is written once, at the end, by output::flush_stdout: a failed write (a full
+    // disk, a closed pipe) is an I/O error with exit code 4, not a panic or a signal.
+    #[cfg(unix)]
+    // SAFETY: ignoring SIGPIPE before any thread is started; writes then fail with EPIPE.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_IGN);
+    }
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
         Err(e) => {
-            let is_user = e.downcast_ref::<UserError>().is_some()
-                || e.downcast_ref::<stallflutter::Error>()
-                    .is_some_and(|e| e.is_user_error());
-            eprintln!("error: {e:#}");
-            if is_user {
-                ExitCode::from(2)
-            } else {
-                ExitCode::from(1)
+            // --help and --version print on stdout; a failed write must not panic either.
+            let code = if e.use_stderr() { 2 } else { 0 };
+            let text = e.render().to_string();
+            if e.use_stderr() {
+                let _ = std::io::stderr().write_all(text.as_bytes());
+                return ExitCode::from(code);
             }
+            output::push(&text);
+            return match output::flush_stdout() {
+                Ok(()) => ExitCode::from(code),
+                Err(e) => {
+                    let _ = writeln!(std::io::stderr(), "error: {e}");
+                    ExitCode::from(stallflutter::error::EXIT_IO)
+                }
+            };
+        }
+    };
+    let result = run(cli);
+    // What was printed before an error still goes out.
+    let flushed = output::flush_stdout();
+    match (result, flushed) {
+        (Ok(()), Ok(())) => ExitCode::SUCCESS,
+        (Err(e), _) => {
+            let _ = writeln!(std::io::stderr(), "error: {e:#}");
+            ExitCode::from(exit_code(&e))
+        }
+        (Ok(()), Err(e)) => {
+            let _ = writeln!(std::io::stderr(), "error: {e}");
+            ExitCode::from(e.exit_code())
         }
     }
 }
@@ -312,12 +363,12 @@ fn run(cli: Cli) -> Result<()> {
         Command::UaDriver(a) => ua_driver_cmd::run(a),
         Command::Case { command } => match command {
             CaseCommand::Show => {
-                print!("{}", stallflutter::case::commented_case_toml());
+                out!("{}", stallflutter::case::commented_case_toml());
                 Ok(())
             }
             CaseCommand::Check { case } => {
                 let c = load_case(Some(&case))?;
-                println!("{}: ok ({})", case.display(), c.name);
+                outln!("{}: ok ({})", case.display(), c.name);
                 Ok(())
             }
         },
@@ -329,7 +380,15 @@ pub(crate) fn load_case(path: Option<&Path>) -> Result<Case> {
         None => Ok(Case::dos_santos_2017()),
         Some(p) => {
             // Reads the case's [aero.polar] file relative to the case file, too.
-            Case::from_toml_file(p).map_err(|e| user(format!("{}: {e}", p.display())))
+            // `path: message` for values (the Python bindings prefix the same way); parse and
+            // read errors name the file already. The exit code stays the library error's.
+            Case::from_toml_file(p).map_err(|e| {
+                if e.field().is_some() {
+                    anyhow::Error::from(e).context(p.display().to_string())
+                } else {
+                    e.into()
+                }
+            })
         }
     }
 }
@@ -381,6 +440,7 @@ fn flutter(a: FlutterArgs) -> Result<()> {
         check_preset(p)?;
     }
     let records = model.flutter_records(&presets)?;
+    crate::output::check(&records)?;
     if a.common.json {
         return print_json(&records);
     }
@@ -389,23 +449,28 @@ fn flutter(a: FlutterArgs) -> Result<()> {
     } else {
         "eigenvalues at the static equilibrium"
     };
-    println!(
+    outln!(
         "Linear flutter ({} aerodynamics, {method})",
         model.aero_kind().as_str()
     );
-    println!(
+    outln!(
         "{:>10}  {:>12}  {:>10}  {:>10}  status",
-        "preset deg", "U_F (m/s)", "U/(b w_t)", "f_F (Hz)"
+        "preset deg",
+        "U_F (m/s)",
+        "U/(b w_t)",
+        "f_F (Hz)"
     );
     for r in records.results {
         let (p, status, note) = (r.preset_deg, r.status, &r.note);
         match (r.flutter_speed_m_s, r.reduced_velocity, r.frequency_hz) {
             (Some(u), Some(v), Some(f)) => {
-                println!("{p:>10.2}  {u:>12.4}  {v:>10.4}  {f:>10.4}  {status}")
+                outln!("{p:>10.2}  {u:>12.4}  {v:>10.4}  {f:>10.4}  {status}")
             }
-            _ => println!(
+            _ => outln!(
                 "{p:>10.2}  {:>12}  {:>10}  {:>10}  {status}: {note}",
-                "-", "-", "-"
+                "-",
+                "-",
+                "-"
             ),
         }
     }
@@ -426,10 +491,11 @@ fn simulate(a: SimulateArgs) -> Result<()> {
     if let Some(dir) = &a.out {
         write_outputs(dir, &sim, &summary)?;
     }
+    crate::output::check(&summary)?;
     if a.common.json {
         return print_json(&summary);
     }
-    println!(
+    outln!(
         "Simulation: U = {speed:.4} m/s (U/(b w_t) = {:.4}), preset {preset} deg, {} aerodynamics, dt = {} s, {} s",
         speed / model.b_omega_pitch(),
         model.aero_kind().as_str(),
@@ -437,44 +503,52 @@ fn simulate(a: SimulateArgs) -> Result<()> {
         opt.duration
     );
     if s.response.as_str() == "diverging" {
-        println!(
+        outln!(
             "  stopped at t = {:.4} s: the response diverges",
             sim.steps as f64 * opt.dt
         );
     }
-    println!(
+    outln!(
         "  settled window {:.2}-{:.2} s, {} cycles",
-        s.window_s[0], s.window_s[1], s.cycles
+        s.window_s[0],
+        s.window_s[1],
+        s.cycles
     );
-    println!("  response           {}", s.response.as_str());
+    outln!("  response           {}", s.response.as_str());
     match s.response.as_str() {
-        "too-short" => println!(
+        "too-short" => outln!(
             "  warning: fewer than {} cycles in the settled window: no class and no frequency; \
              run longer (--duration)",
             stallflutter::response::MIN_CYCLES
         ),
-        "growing" | "settling" => println!(
+        "growing" | "settling" => outln!(
             "  note: the envelope has not settled by the end of the run; run longer (--duration)"
         ),
         _ => {}
     }
-    println!(
+    outln!(
         "  pitch  (deg)       mean {:>9.4}   peak-to-peak {:>9.4}   [{:.4}, {:.4}]",
-        s.pitch_mean_deg, s.pitch_pp_deg, s.pitch_min_deg, s.pitch_max_deg
+        s.pitch_mean_deg,
+        s.pitch_pp_deg,
+        s.pitch_min_deg,
+        s.pitch_max_deg
     );
-    println!(
+    outln!(
         "  plunge (mm)        mean {:>9.4}   peak-to-peak {:>9.4}   [{:.4}, {:.4}]",
-        s.plunge_mean_mm, s.plunge_pp_mm, s.plunge_min_mm, s.plunge_max_mm
+        s.plunge_mean_mm,
+        s.plunge_pp_mm,
+        s.plunge_min_mm,
+        s.plunge_max_mm
     );
     match s.frequency_hz {
-        Some(f) => println!("  frequency (Hz)     {f:.4}"),
-        None => println!("  frequency (Hz)     -"),
+        Some(f) => outln!("  frequency (Hz)     {f:.4}"),
+        None => outln!("  frequency (Hz)     -"),
     }
     if let Some(g) = s.growth_rate_per_s {
-        println!("  growth rate (1/s)  {g:.5}");
+        outln!("  growth rate (1/s)  {g:.5}");
     }
     if let Some(dir) = &a.out {
-        println!(
+        outln!(
             "  wrote {}/timeseries.csv, timeseries.svg, timeseries.png and summary.json",
             dir.display()
         );
@@ -529,10 +603,11 @@ fn stability(a: StabilityArgs) -> Result<()> {
     }
     let speed = airspeed(&model, a.speed, a.reduced_velocity)?;
     let st = model.stability(speed, preset)?;
+    crate::output::check(&st)?;
     if a.common.json {
         return print_json(&st);
     }
-    println!(
+    outln!(
         "Equilibrium at U = {speed:.4} m/s, preset {preset} deg ({}): alpha = {:.4} deg, pitch = {:.4} deg, plunge hb = {:.6}",
         model.aero_kind().as_str(),
         st.alpha_deg,
@@ -540,19 +615,27 @@ fn stability(a: StabilityArgs) -> Result<()> {
         st.plunge_hb
     );
     for n in &st.nonsmooth {
-        println!("  note: {n}");
+        outln!("  note: {n}");
     }
-    println!(
+    outln!(
         "{:>14}  {:>14}  {:>10}  {:>12}  {:>10}",
-        "Re (1/s)", "Im (rad/s)", "f (Hz)", "f_n (Hz)", "zeta"
+        "Re (1/s)",
+        "Im (rad/s)",
+        "f (Hz)",
+        "f_n (Hz)",
+        "zeta"
     );
     for m in &st.modes {
-        println!(
+        outln!(
             "{:>14.5}  {:>14.5}  {:>10.4}  {:>12.4}  {:>10.5}",
-            m.real, m.imag, m.frequency_hz, m.natural_frequency_hz, m.damping_ratio
+            m.real,
+            m.imag,
+            m.frequency_hz,
+            m.natural_frequency_hz,
+            m.damping_ratio
         );
     }
-    println!(
+    outln!(
         "real eigenvalues (1/s): {}",
         st.real_eigenvalues
             .iter()
@@ -606,10 +689,11 @@ fn sweep_cmd(a: SweepArgs) -> Result<()> {
         }
         plots::save(&dir.join("bifurcation"), &panels, 2)?;
     }
+    crate::output::check(&record)?;
     if a.common.json {
         return print_json(&record);
     }
-    println!(
+    outln!(
         "{:>8} {:>8} {:>6} {:>10} {:>10} {:>11} {:>11} {:>8}  response",
         "preset",
         "U (m/s)",
@@ -621,7 +705,7 @@ fn sweep_cmd(a: SweepArgs) -> Result<()> {
         "f (Hz)"
     );
     for p in rows {
-        println!(
+        outln!(
             "{:>8.2} {:>8.3} {:>6} {:>10.3} {:>10.3} {:>11.3} {:>11.3} {:>8}  {}",
             p.preset_deg,
             p.speed_m_s,
@@ -637,7 +721,7 @@ fn sweep_cmd(a: SweepArgs) -> Result<()> {
         );
     }
     if let Some(dir) = &a.out {
-        println!(
+        outln!(
             "wrote {}/bifurcation.csv, bifurcation.svg, bifurcation.png",
             dir.display()
         );
@@ -665,25 +749,32 @@ fn reproduce_cmd(a: ReproduceArgs) -> Result<()> {
         let study = stallflutter::paper::readings(&case, &settings, &bars)?;
         bars.finish();
         reproduce::write_readings(&a.out, &study)?;
+        crate::output::check(&study)?;
         if a.json {
             return print_json(&study);
         }
-        println!(
+        outln!(
             "Readings study of {} ({} readings) in {:.1} s; wrote {}/readings.csv",
             source,
             study.rows.len(),
             t0.elapsed().as_secs_f64(),
             a.out.display()
         );
-        println!(
+        outln!(
             "{:>10} {:>11} {:>17} {:>14} {:>10} {:>8} {:>7}  agree",
-            "A1", "A2", "A3", "A8", "U_F (m/s)", "f_F (Hz)", "Uc/Uc0"
+            "A1",
+            "A2",
+            "A3",
+            "A8",
+            "U_F (m/s)",
+            "f_F (Hz)",
+            "Uc/Uc0"
         );
         for (i, r) in study.rows.iter().enumerate() {
             let f = |v: Option<f64>, d: usize| {
                 v.map(|x| format!("{x:.d$}")).unwrap_or_else(|| "-".into())
             };
-            println!(
+            outln!(
                 "{:>10} {:>11} {:>17} {:>14} {:>10} {:>8} {:>7}  {}/{}{}",
                 stallflutter::paper::serde_name(&r.plunge_length),
                 stallflutter::paper::serde_name(&r.plunge_stiffness),
@@ -703,22 +794,24 @@ fn reproduce_cmd(a: ReproduceArgs) -> Result<()> {
     bars.finish();
     reproduce::write_reproduction(&a.out, &rep, &source)?;
     let summary = &rep.summary;
+    crate::output::check(&summary)?;
     if a.json {
-        return print_json(summary);
+        return print_json(&summary);
     }
-    println!(
+    outln!(
         "Reproduced dos Santos et al. (2017) on {} ({}) in {:.1} s; wrote {}/report.html",
         summary.case.name,
         source,
         t0.elapsed().as_secs_f64(),
         a.out.display()
     );
-    println!(
+    outln!(
         "  {} of {} statements of the paper agree",
-        summary.agreeing, summary.total
+        summary.agreeing,
+        summary.total
     );
     for c in &summary.paper_checks {
-        println!(
+        outln!(
             "  [{}] {} -- measured: {}",
             if c.agrees { "agrees  " } else { "DIFFERS " },
             c.statement,

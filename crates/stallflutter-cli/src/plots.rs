@@ -113,8 +113,11 @@ fn bounds(p: &Panel) -> (f64, f64, f64, f64) {
     if !x0.is_finite() {
         return (0.0, 1.0, 0.0, 1.0);
     }
+    // Ranges stay finite and resolvable: data spanning more than 1e300 are clamped (the
+    // figure is refused in `axes`), a span below 1e-9 of the magnitude is a flat line.
     let pad = |a: f64, b: f64| {
-        let d = if b > a {
+        let (a, b) = (a.max(-1e300), b.min(1e300));
+        let d = if b - a > 1e-9 * a.abs().max(b.abs()) {
             0.05 * (b - a)
         } else {
             0.5 * a.abs().max(1.0)
@@ -137,6 +140,17 @@ fn axes<'a, DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
+    let ok = |r: &std::ops::Range<f64>| {
+        r.start.is_finite()
+            && r.end.is_finite()
+            && (r.end - r.start).is_finite()
+            && r.end - r.start > 1e-12 * r.start.abs().max(r.end.abs())
+    };
+    if !(ok(&x) && ok(&y)) {
+        return Err(anyhow!(
+            "figure `{title}`: the data span no finite, resolvable axis range ({x:?} x {y:?})"
+        ));
+    }
     ChartBuilder::on(area)
         .caption(title, ("sans-serif", 18))
         .margin(12)
@@ -527,19 +541,19 @@ pub fn save_sized(stem: &Path, panels: &[Panel], cols: usize, panel: (u32, u32))
     let cols = cols.max(1);
     let rows = panels.len().div_ceil(cols) as u32;
     let size = (panel.0 * cols as u32, panel.1 * rows);
+    // Atomic: drawn into a temporary file in the same folder, then renamed.
     let svg = stem.with_extension("svg");
-    draw_all(
-        SVGBackend::new(&svg, size).into_drawing_area(),
-        panels,
-        cols,
-    )?;
+    crate::output::write_with(&svg, |tmp| {
+        draw_all(SVGBackend::new(tmp, size).into_drawing_area(), panels, cols)
+    })?;
     let png = stem.with_extension("png");
-    draw_all(
-        BitMapBackend::new(&png, size).into_drawing_area(),
-        panels,
-        cols,
-    )?;
-    Ok(())
+    crate::output::write_with(&png, |tmp| {
+        draw_all(
+            BitMapBackend::new(tmp, size).into_drawing_area(),
+            panels,
+            cols,
+        )
+    })
 }
 
 /// Grey-scale map `z[j][i]` over `x[i]` (columns) and `y[j]` (rows), with a colour bar; `z` in
@@ -556,29 +570,33 @@ pub fn save_map(
     z: &[Vec<f64>],
 ) -> Result<()> {
     register_font();
+    // Atomic: drawn into a temporary file in the same folder, then renamed.
     let svg = stem.with_extension("svg");
-    draw_map(
-        SVGBackend::new(&svg, (760, 480)).into_drawing_area(),
-        title,
-        xlabel,
-        ylabel,
-        zlabel,
-        x,
-        y,
-        z,
-    )?;
+    crate::output::write_with(&svg, |tmp| {
+        draw_map(
+            SVGBackend::new(tmp, (760, 480)).into_drawing_area(),
+            title,
+            xlabel,
+            ylabel,
+            zlabel,
+            x,
+            y,
+            z,
+        )
+    })?;
     let png = stem.with_extension("png");
-    draw_map(
-        BitMapBackend::new(&png, (760, 480)).into_drawing_area(),
-        title,
-        xlabel,
-        ylabel,
-        zlabel,
-        x,
-        y,
-        z,
-    )?;
-    Ok(())
+    crate::output::write_with(&png, |tmp| {
+        draw_map(
+            BitMapBackend::new(tmp, (760, 480)).into_drawing_area(),
+            title,
+            xlabel,
+            ylabel,
+            zlabel,
+            x,
+            y,
+            z,
+        )
+    })
 }
 
 fn shade(t: f64) -> RGBColor {

@@ -49,8 +49,7 @@ pub fn run(a: UaDriverArgs) -> Result<()> {
     let diff = match &a.compare {
         None => None,
         Some(p) => {
-            let text = std::fs::read_to_string(p)
-                .map_err(|e| user(format!("--compare: cannot read {}: {e}", p.display())))?;
+            let text = stallflutter::input::read_text(p)?;
             let base =
                 OutFile::parse(&text, &p.display().to_string()).map_err(|e| user(e.to_string()))?;
             Some(ua_driver::compare(&r, &base).map_err(|e| user(e.to_string()))?)
@@ -75,7 +74,7 @@ pub fn run(a: UaDriverArgs) -> Result<()> {
         None => format!("UnsteadyAero UAMod {} ({:?})", d.ua_mod, d.variant),
         Some(s) => format!("12-state bl, {s:?} separation"),
     };
-    println!(
+    outln!(
         "{}: {model}, {} rows, dt = {:.6} s, chord {} m, U = {} m/s",
         d.source,
         r.rows.len(),
@@ -90,18 +89,20 @@ pub fn run(a: UaDriverArgs) -> Result<()> {
                 .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
                     (a.min(*x), b.max(*x))
                 });
-            println!("  {ch:<3} min {lo:>9.5}  max {hi:>9.5}");
+            outln!("  {ch:<3} min {lo:>9.5}  max {hi:>9.5}");
         }
     }
     if let Some(diff) = diff {
-        println!("  max |ours - baseline| per channel:");
+        outln!("  max |ours - baseline| per channel:");
         for c in diff {
-            println!(
+            outln!(
                 "    {:<12} {:>11.3e}  (t = {:.4} s)",
-                c.channel, c.max_abs, c.at_time_s
+                c.channel,
+                c.max_abs,
+                c.at_time_s
             );
         }
     }
-    println!("  wrote {}", path.display());
+    outln!("  wrote {}", path.display());
     Ok(())
 }

@@ -151,10 +151,11 @@ pub fn report(rec: &VgRecord, out: Option<&Path>, json: bool) -> Result<()> {
     if let Some(dir) = out {
         write_vg(dir, rec, &format!(" ({})", rec.aero))?;
     }
+    crate::output::check(rec)?;
     if json {
         return print_json(rec);
     }
-    println!(
+    outln!(
         "V-g diagram ({} aerodynamics), preset {} deg: {} airspeeds, {} tracked oscillatory modes \
          (real eigenvalues listed in the JSON, not here)",
         rec.aero,
@@ -163,24 +164,28 @@ pub fn report(rec: &VgRecord, out: Option<&Path>, json: bool) -> Result<()> {
         rec.modes.len()
     );
     match (rec.flutter.flutter_speed_m_s, rec.flutter.frequency_hz) {
-        (Some(u), Some(f)) => println!(
+        (Some(u), Some(f)) => outln!(
             "  flutter: U_F = {u:.4} m/s, f_F = {f:.4} Hz{}",
             match rec.flutter_mode {
                 Some(m) => format!(" (mode {m})"),
                 None => " (outside the sweep)".into(),
             }
         ),
-        _ => println!("  flutter: {} ({})", rec.flutter.status, rec.flutter.note),
+        _ => outln!("  flutter: {} ({})", rec.flutter.status, rec.flutter.note),
     }
-    println!(
+    outln!(
         "{:>9} {:>5} {:>10} {:>11} {:>11}",
-        "U (m/s)", "mode", "f (Hz)", "zeta", "Re (1/s)"
+        "U (m/s)",
+        "mode",
+        "f (Hz)",
+        "zeta",
+        "Re (1/s)"
     );
     for (u, i, f, z, r) in rec.rows() {
-        println!("{u:>9.3} {i:>5} {f:>10.4} {z:>11.5} {r:>11.4}");
+        outln!("{u:>9.3} {i:>5} {f:>10.4} {z:>11.5} {r:>11.4}");
     }
     if let Some(dir) = out {
-        println!("wrote {}/vg.csv, vg.json, vg.svg, vg.png", dir.display());
+        outln!("wrote {}/vg.csv, vg.json, vg.svg, vg.png", dir.display());
     }
     Ok(())
 }

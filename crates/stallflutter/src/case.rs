@@ -6,6 +6,7 @@
 
 use crate::aero::beddoes_leishman::{AlphaRate, BlParams, TauVReset, VortexLift};
 use crate::error::{check_finite, check_positive};
+use crate::input::toml_error;
 use crate::structure::SpringLaw;
 use crate::{Error, Result};
 use serde::{Deserialize, Serialize};
@@ -16,6 +17,15 @@ pub const DOS_SANTOS_2017_TOML: &str = include_str!("../../../cases/dos-santos-2
 /// The NACA 0012 case at M = 0.3 of McAlister et al. (1982), NASA TM-84245
 /// (`cases/naca0012-m03.toml`): the default case of the prescribed-motion driver.
 pub const NACA0012_M03_TOML: &str = include_str!("../../../cases/naca0012-m03.toml");
+
+/// Plausible range of the mass ratio `m_a / (pi rho b²)` (the paper's case: 28; a
+/// hydrofoil: about 1; a heavy wind-tunnel model in air: 1e4; the wind-off limit of a V-g
+/// diagram at 1e-9 of the air density: 3e10).
+pub const MASS_RATIO_RANGE: (f64, f64) = (1e-2, 1e14);
+
+/// Largest number of airspeed steps of the flutter search (each an eigenvalue solve of the
+/// Jacobian, about 20 µs: 1e5 steps are about 2 s).
+pub const MAX_FLUTTER_STEPS: f64 = 1e5;
 
 /// A complete case: structure, flow, aerodynamics, conventions and run settings.
 ///
@@ -126,6 +136,9 @@ pub struct SectionCase {
 impl SectionCase {
     /// Check the values; errors name the field as `section.<key>`.
     pub fn validate(&self) -> Result<()> {
+        for (path, v) in crate::finite::numbers(self) {
+            crate::bounds::check(&format!("section.{path}"), v)?;
+        }
         check_positive("section.chord_m", self.chord_m)?;
         check_positive("section.omega_alpha_rad_s", self.omega_alpha_rad_s)?;
         check_finite("section.a_h", self.a_h)?;
@@ -787,13 +800,8 @@ impl Case {
     /// Read a case file: parse, validate, and read its polar (`[aero.polar] file` relative to
     /// the case file's folder).
     pub fn from_toml_file(path: &std::path::Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|e| {
-            Error::invalid(
-                "case",
-                format!("cannot read case file {}: {e}", path.display()),
-            )
-        })?;
-        let mut case = Self::from_toml_str(&text)?;
+        let text = crate::input::read_text(path)?;
+        let mut case = Self::from_toml_named(&text, &path.display().to_string())?;
         let base = path.parent().unwrap_or(std::path::Path::new(""));
         crate::aero::polar_bl::load_polar(&mut case, Some(base))?;
         Ok(case)
@@ -801,7 +809,15 @@ impl Case {
 
     /// Parse and validate a case from TOML text.
     pub fn from_toml_str(text: &str) -> Result<Self> {
-        let case: Case = toml::from_str(text).map_err(|e| Error::Parse(e.to_string()))?;
+        Self::from_toml_named(text, "case file")
+    }
+
+    /// As [`Case::from_toml_str`], parse errors naming `file`.
+    fn from_toml_named(text: &str, file: &str) -> Result<Self> {
+        let text = crate::input::strip_bom(text);
+        let value: toml::Table = toml::from_str(text).map_err(|e| toml_error(file, text, &e))?;
+        check_toml_shape(&value)?;
+        let case: Case = toml::from_str(text).map_err(|e| toml_error(file, text, &e))?;
         case.validate()?;
         Ok(case)
     }
@@ -813,6 +829,9 @@ impl Case {
 
     /// Check every value; the error names the field and the reason.
     pub fn validate(&self) -> Result<()> {
+        if let Some(sec) = &self.section {
+            sec.validate()?;
+        }
         let s = &self.structure;
         check_positive("structure.chord_m", s.chord_m)?;
         check_positive("structure.airfoil_mass_kg", s.airfoil_mass_kg)?;
@@ -897,20 +916,28 @@ impl Case {
                 "must not exceed simulation.duration_s",
             ));
         }
-        if sim.duration_s / sim.dt_s > 1e8 {
-            return Err(Error::invalid(
-                "simulation.dt_s",
-                "more than 1e8 steps requested; increase dt_s or reduce duration_s",
-            ));
-        }
         let sample_dt = sim.sample_dt_s.unwrap_or(sim.dt_s);
-        check_positive("simulation.sample_dt_s", sample_dt)?;
-        if sim.duration_s / sample_dt > 1e8 {
-            return Err(Error::invalid(
-                "simulation.sample_dt_s",
-                "more than 1e8 samples requested; increase sample_dt_s or reduce duration_s",
-            ));
-        }
+        // The run's work budget (crate::budget), with the case's field names.
+        crate::budget::check_run(&crate::integrate::SimOptions {
+            duration: sim.duration_s,
+            dt: sim.dt_s,
+            sample_dt,
+            ..Default::default()
+        })
+        .map_err(|e| match e {
+            Error::Budget { field, reason } => Error::Budget {
+                field: match field.as_str() {
+                    "sample_dt" => "simulation.sample_dt_s".into(),
+                    _ => "simulation.duration_s".into(),
+                },
+                reason,
+            },
+            Error::Invalid { field, reason } => Error::Invalid {
+                field: format!("simulation.{field}_s"),
+                reason,
+            },
+            e => e,
+        })?;
         if sim.output_every == 0 {
             return Err(Error::invalid("simulation.output_every", "must be >= 1"));
         }
@@ -931,6 +958,20 @@ impl Case {
         check_positive("flutter.tolerance_m_s", f.tolerance_m_s)?;
         check_positive("flutter.kink_tolerance_m_s", f.kink_tolerance_m_s)?;
         check_finite("flutter.speed_max_m_s", f.speed_max_m_s)?;
+        let steps = (f.speed_max_m_s - f.speed_min_m_s) / f.speed_step_m_s;
+        if steps > MAX_FLUTTER_STEPS {
+            return Err(Error::budget(
+                "flutter.speed_step_m_s",
+                format!(
+                    "{} search steps from {} to {} m/s (each an eigenvalue solve) are more \
+                     than the budget of {}; increase speed_step_m_s",
+                    crate::error::num(steps.floor()),
+                    crate::error::num(f.speed_min_m_s),
+                    crate::error::num(f.speed_max_m_s),
+                    crate::error::num(MAX_FLUTTER_STEPS)
+                ),
+            ));
+        }
         if f.speed_max_m_s <= f.speed_min_m_s {
             return Err(Error::invalid(
                 "flutter.speed_max_m_s",
@@ -943,8 +984,122 @@ impl Case {
                 "must stay below Mach 0.7 (the BL indicial model is subsonic)",
             ));
         }
+        // Then every number of the case against its plausibility bound (crate::bounds),
+        // before any numerics, and the derived mass ratio.
+        for (path, v) in crate::finite::numbers(self) {
+            crate::bounds::check(&path, v)?;
+        }
+        let s = &self.structure;
+        let b = 0.5 * s.chord_m;
+        let mu = s.airfoil_mass_kg / (std::f64::consts::PI * self.flow.density_kg_m3 * b * b);
+        if !(MASS_RATIO_RANGE.0..=MASS_RATIO_RANGE.1).contains(&mu) {
+            return Err(Error::invalid(
+                "structure.airfoil_mass_kg",
+                format!(
+                    "the mass ratio m_a / (pi rho b^2) = {} is outside the plausible range \
+                     [{}, {}] (airfoil mass, density and chord together)",
+                    crate::error::num(mu),
+                    crate::error::num(MASS_RATIO_RANGE.0),
+                    crate::error::num(MASS_RATIO_RANGE.1)
+                ),
+            ));
+        }
         Ok(())
     }
+}
+
+/// Structural checks of a case file that serde's derive does not make: every section that
+/// is a table in the format must be a table (not an array read positionally), the damping
+/// matrix must be exactly 2 x 2, and a `law = "linear"` spring has no other keys.
+fn check_toml_shape(t: &toml::Table) -> Result<()> {
+    fn table<'a>(v: &'a toml::Value, field: &str) -> Result<&'a toml::Table> {
+        v.as_table().ok_or_else(|| {
+            Error::invalid(
+                field,
+                format!(
+                    "must be a table ([{field}] with named keys), got {}",
+                    v.type_str()
+                ),
+            )
+        })
+    }
+    fn spring(t: &toml::Table, field: &str) -> Result<()> {
+        if let Some(v) = t.get(field.rsplit('.').next().unwrap_or(field)) {
+            let s = table(v, field)?;
+            if s.get("law").and_then(|l| l.as_str()) == Some("linear") {
+                if let Some(k) = s.keys().find(|k| *k != "law") {
+                    return Err(Error::invalid(
+                        &format!("{field}.{k}"),
+                        "unknown key: a `linear` spring has no parameters",
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+    for key in [
+        "structure",
+        "section",
+        "flow",
+        "aero",
+        "conventions",
+        "simulation",
+        "flutter",
+    ] {
+        if let Some(v) = t.get(key) {
+            table(v, key)?;
+        }
+    }
+    for key in ["structure", "section"] {
+        if let Some(s) = t.get(key).and_then(|v| v.as_table()) {
+            spring(s, &format!("{key}.pitch_spring"))?;
+            spring(s, &format!("{key}.plunge_spring"))?;
+        }
+    }
+    if let Some(d) = t
+        .get("structure")
+        .and_then(|v| v.as_table())
+        .and_then(|s| s.get("damping"))
+    {
+        let rows = d.as_array().filter(|r| r.len() == 2);
+        let ok = rows.is_some_and(|r| {
+            r.iter()
+                .all(|row| row.as_array().is_some_and(|c| c.len() == 2))
+        });
+        if !ok {
+            return Err(Error::invalid(
+                "structure.damping",
+                "must be a 2 x 2 matrix [[d11, d12], [d21, d22]]",
+            ));
+        }
+    }
+    if let Some(a) = t.get("aero").and_then(|v| v.as_table()) {
+        for k in ["beddoes_leishman", "polar"] {
+            if let Some(v) = a.get(k) {
+                table(v, &format!("aero.{k}"))?;
+            }
+        }
+        if let Some(bl) = a.get("beddoes_leishman").and_then(|v| v.as_table()) {
+            for (k, n) in [("a", 4), ("b", 5)] {
+                if let Some(v) = bl.get(k) {
+                    if v.as_array().map(|x| x.len()) != Some(n) {
+                        return Err(Error::invalid(
+                            &format!("aero.beddoes_leishman.{k}"),
+                            format!("must be an array of {n} numbers"),
+                        ));
+                    }
+                }
+            }
+        }
+    }
+    if let Some(v) = t
+        .get("simulation")
+        .and_then(|v| v.as_table())
+        .and_then(|s| s.get("initial"))
+    {
+        table(v, "simulation.initial")?;
+    }
+    Ok(())
 }
 
 #[cfg(test)]

@@ -112,6 +112,10 @@ impl PitchingMotion {
                 ),
             ));
         }
+        // Then the plausibility bounds (crate::bounds) of every field.
+        for (path, v) in crate::finite::numbers(self) {
+            crate::bounds::check(&format!("motion.{path}"), v)?;
+        }
         Ok(())
     }
 }
@@ -362,8 +366,10 @@ pub struct CycleSummary {
     pub cm_mean: f64,
     /// Aerodynamic damping of the pitch motion about the axis,
     /// `-(1 / (pi theta_1^2)) * integral Cm_axis d(theta)` over the cycle (theta in rad),
-    /// positive = the flow takes energy from the motion; `NaN` for zero amplitude.
-    pub pitch_damping: f64,
+    /// positive = the flow takes energy from the motion; absent (omitted from the JSON) for
+    /// zero amplitude, where it is undefined.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pitch_damping: Option<f64>,
 }
 
 /// A converged pitching cycle.
@@ -691,19 +697,25 @@ pub fn run_pitching<A: AeroModel>(
             },
         );
         if let Err(stop) = res {
-            return Err(Error::Numerical(format!(
-                "non-finite aerodynamic state in cycle {} at phase {:.2} deg",
-                cycles + 1,
-                kin.phase(stop.t).to_degrees()
-            )));
+            return Err(Error::numerical(
+                "prescribed motion",
+                format!(
+                    "non-finite aerodynamic state in cycle {} at phase {:.2} deg",
+                    cycles + 1,
+                    kin.phase(stop.t).to_degrees()
+                ),
+            ));
         }
         if sampled && cur.len() != nsteps + 1 {
-            return Err(Error::Numerical(format!(
-                "cycle {} has {} samples instead of {}",
-                cycles + 1,
-                cur.len(),
-                nsteps + 1
-            )));
+            return Err(Error::numerical(
+                "prescribed motion",
+                format!(
+                    "cycle {} has {} samples instead of {}",
+                    cycles + 1,
+                    cur.len(),
+                    nsteps + 1
+                ),
+            ));
         }
         cycles += 1;
         if sampled && !prev.is_empty() {
@@ -734,7 +746,10 @@ pub fn run_pitching<A: AeroModel>(
         let n = aero.n_states();
         st.advance_to(seconds, |x| x[..n].iter().all(|v| v.is_finite()), |_| {})
             .map_err(|_| {
-                Error::Numerical("non-finite aerodynamic state after the last cycle".into())
+                Error::numerical(
+                    "prescribed motion",
+                    "non-finite aerodynamic state after the last cycle",
+                )
             })?;
     }
     let summary = summarize(&cur[..nsteps], motion);
@@ -777,11 +792,7 @@ fn summarize(s: &[CycleSample], motion: &PitchingMotion) -> CycleSummary {
         cl_mean: mean(|v| v.cl),
         cd_mean: mean(|v| v.cd),
         cm_mean: mean(|v| v.cm),
-        pitch_damping: if th1 > 0.0 {
-            -work / (PI * th1 * th1)
-        } else {
-            f64::NAN
-        },
+        pitch_damping: (th1 > 0.0).then(|| -work / (PI * th1 * th1)),
     }
 }
 

@@ -12,6 +12,12 @@
 //! ([`records`]), so the two front ends are equal by construction; work budgets are checked up
 //! front ([`budget`]).
 //!
+//! Every input ends (`docs/reliability.md`): every number of a case and every argument is
+//! checked against its plausible range before any numerics ([`bounds`]); files are read
+//! through one size-limited reader ([`input`]); errors are typed, with exit codes
+//! ([`Error::exit_code`]); every record is checked for non-finite numbers before it is
+//! serialised ([`finite`]); long computations stop on request ([`interrupt`]).
+//!
 //! ```
 //! use stallflutter::{Case, Model};
 //!
@@ -29,12 +35,16 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod aero;
+pub mod bounds;
 pub mod budget;
 pub mod case;
 pub mod continuation;
 pub mod driver;
 pub mod error;
+pub mod finite;
+pub mod input;
 pub mod integrate;
+pub mod interrupt;
 pub mod measured;
 pub mod paper;
 pub mod records;
@@ -140,17 +150,21 @@ impl Model {
         if !(speed.is_finite() && speed > 0.0) {
             return Err(Error::invalid(
                 "speed",
-                format!("airspeed must be > 0 m/s, got {speed}"),
+                format!("airspeed must be > 0 m/s, got {}", error::num(speed)),
             ));
         }
         let a = self.case.flow.speed_of_sound_m_s;
         if speed >= 0.7 * a {
             return Err(Error::invalid(
                 "speed",
-                format!("airspeed {speed} m/s is above Mach 0.7 (speed of sound {a} m/s)"),
+                format!(
+                    "airspeed {} m/s is above Mach 0.7 (speed of sound {} m/s)",
+                    error::num(speed),
+                    error::num(a)
+                ),
             ));
         }
-        Ok(())
+        bounds::check("speed", speed)
     }
 
     /// The aeroelastic system at airspeed `speed` (m/s) and preset `preset_deg` (deg).
@@ -312,8 +326,104 @@ impl Model {
     /// Time simulation at `speed` (m/s) and `preset_deg` (deg).
     pub fn simulate(&self, speed: f64, preset_deg: f64, opt: &SimOptions) -> Result<Simulation> {
         budget::check_run(opt)?;
+        self.check_speed(speed)?;
+        check_preset(preset_deg)?;
+        self.check_resolution(speed, opt)?;
+        interrupt::check()?;
         let sys = self.system(speed, preset_deg)?;
-        Ok(integrate::simulate(&sys, opt))
+        let sim = integrate::simulate(&sys, opt);
+        interrupt::check()?;
+        Ok(sim)
+    }
+
+    /// The largest time step (s) the model resolves at airspeed `speed` (m/s), and the time
+    /// constant that sets it (`docs/reliability.md`, "Time-step bound"):
+    ///
+    /// - the structure: a twentieth of the shortest in-vacuo period, `2 pi / (20 w_max)`;
+    /// - the 12-state BL model: `0.6 T_p b / U`, 0.6 of its fastest nonlinear lag (the
+    ///   leading-edge pressure lag `T_p`, in semichords, made dimensional at `U`). The
+    ///   convergence study of `docs/model.md` admits 8 ms at 15.5–17 m/s on the paper's case
+    ///   (`0.6 T_p b/U` = 7.5–8.2 ms) and fails at 16 ms; 10 ms at 14 m/s (bound 9.1 ms)
+    ///   gives a wrong class.
+    ///
+    /// The discrete-time UnsteadyAero models step on their own grid and only get the
+    /// structural bound.
+    pub fn max_time_step(&self, speed: f64) -> (f64, String) {
+        let s = &self.case.structure;
+        let w = s.pitch_frequency_rad_s.max(s.plunge_frequency_rad_s);
+        let mut best = (
+            2.0 * std::f64::consts::PI / (20.0 * w),
+            format!(
+                "a twentieth of the shortest structural period 2 pi / w = {} s",
+                error::num(2.0 * std::f64::consts::PI / w)
+            ),
+        );
+        if self.kind == AeroKind::Bl {
+            let tp = self.case.aero.beddoes_leishman.tp;
+            let b = 0.5 * s.chord_m;
+            let h = 0.6 * tp * b / speed;
+            if h < best.0 {
+                best = (
+                    h,
+                    format!(
+                        "0.6 T_p b / U: 0.6 of the leading-edge pressure lag T_p = {} semichords \
+                         at U = {} m/s",
+                        error::num(tp),
+                        error::num(speed)
+                    ),
+                );
+            }
+        }
+        best
+    }
+
+    /// Refuse a time step or output interval the model cannot resolve at `speed`
+    /// ([`Model::max_time_step`]), and a summary window with fewer than 100 samples.
+    pub fn check_resolution(&self, speed: f64, opt: &SimOptions) -> Result<()> {
+        let (h, why) = self.max_time_step(speed);
+        if opt.dt > h {
+            return Err(Error::invalid(
+                "dt",
+                format!(
+                    "{} s is larger than the largest step the model resolves here, {} s ({why}); \
+                     use a step <= {} s",
+                    error::num(opt.dt),
+                    error::num(h),
+                    error::num(h)
+                ),
+            ));
+        }
+        let w = self
+            .case
+            .structure
+            .pitch_frequency_rad_s
+            .max(self.case.structure.plunge_frequency_rad_s);
+        let period = 2.0 * std::f64::consts::PI / w;
+        if opt.sample_dt > period / 20.0 {
+            return Err(Error::invalid(
+                "sample_dt",
+                format!(
+                    "{} s leaves fewer than 20 samples per structural period ({} s)",
+                    error::num(opt.sample_dt),
+                    error::num(period)
+                ),
+            ));
+        }
+        let n = opt.duration * opt.settle_fraction / opt.sample_dt;
+        if n < 100.0 {
+            return Err(Error::invalid(
+                "duration",
+                format!(
+                    "the summary window ({} s x settle fraction {}) holds only {} samples at \
+                     sample_dt = {} s; at least 100 are needed",
+                    error::num(opt.duration),
+                    error::num(opt.settle_fraction),
+                    n.floor(),
+                    error::num(opt.sample_dt)
+                ),
+            ));
+        }
+        Ok(())
     }
 
     /// The flat summary record of a simulation run by this model.
@@ -433,7 +543,11 @@ impl Model {
         }
         self.time_domain()?;
         let runs = opt.speeds.len() * opt.presets.len() * opt.branches.len();
-        budget::check_command("sweep", runs, &opt.sim)
+        budget::check_command("sweep", runs, &opt.sim)?;
+        match opt.speeds.iter().max_by(|a, b| a.total_cmp(b)) {
+            Some(&u) => self.check_resolution(u, &opt.sim),
+            None => Ok(()),
+        }
     }
 
     /// Bifurcation diagram(s) ([`sweep::sweep`]) after [`Model::check_sweep`]; `tick` is called
@@ -509,14 +623,16 @@ impl Model {
 
 /// A preset (deg) must be finite and within (-90, 90) deg.
 fn check_preset(preset_deg: f64) -> Result<()> {
-    if preset_deg.is_finite() && preset_deg.abs() < 90.0 {
-        Ok(())
-    } else {
-        Err(Error::invalid(
+    if !(preset_deg.is_finite() && preset_deg.abs() < 90.0) {
+        return Err(Error::invalid(
             "preset",
-            format!("preset must be within (-90, 90) deg, got {preset_deg}"),
-        ))
+            format!(
+                "preset must be within (-90, 90) deg, got {}",
+                error::num(preset_deg)
+            ),
+        ));
     }
+    bounds::check("preset", preset_deg)
 }
 
 /// The time-domain aerodynamic model families.

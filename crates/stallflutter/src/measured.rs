@@ -132,6 +132,18 @@ fn col(header: &csv::StringRecord, name: &str, source: &str) -> Result<usize> {
     })
 }
 
+/// Iteration cap of the singular value decompositions (spring fit, ERA).
+pub const SVD_ITERATIONS: usize = 10_000;
+
+/// Largest fraction of rows of a measured CSV that may be invalid (a cell that is text, NaN,
+/// inf or outside [`MEASURED_CELL_LIMITS`]); such rows are counted in the record's
+/// `dropped` and the file is refused above this fraction.
+pub const MAX_BAD_ROW_FRACTION: f64 = 0.01;
+
+/// Largest magnitude of a measured cell: time (s, after unit conversion of the column, 1e7),
+/// pitch (1e4 in the column's unit), plunge (1e7), airspeed (1e4 m/s).
+pub const MEASURED_CELL_LIMITS: (f64, f64, f64, f64) = (1e7, 1e4, 1e7, 1e4);
+
 /// Parse CSV text into records: one per distinct airspeed of the `speed` column, or one record
 /// at `speed_m_s` if the map has no speed column. `source` names the text in messages.
 pub fn parse_records(
@@ -140,6 +152,7 @@ pub fn parse_records(
     speed_m_s: Option<f64>,
     source: &str,
 ) -> Result<Vec<Record>> {
+    let text = crate::input::strip_bom(text);
     let mut rdr = csv::ReaderBuilder::new()
         .comment(Some(b'#'))
         .trim(csv::Trim::All)
@@ -147,7 +160,7 @@ pub fn parse_records(
         .from_reader(text.as_bytes());
     let header = rdr
         .headers()
-        .map_err(|e| Error::Parse(format!("{source}: {e}")))?
+        .map_err(|e| Error::parse(source, e.to_string()))?
         .clone();
     let it = col(&header, &map.time, source)?;
     let ip = col(&header, &map.pitch, source)?;
@@ -176,12 +189,54 @@ pub fn parse_records(
     };
     // speed bits -> (rows)
     let mut groups: Vec<(f64, Vec<[f64; 3]>, usize)> = Vec::new();
+    let (mut n_rows, mut n_bad) = (0usize, 0usize);
+    let mut first_bad: Option<(usize, String)> = None;
     for rec in rdr.records() {
-        let rec = rec.map_err(|e| Error::Parse(format!("{source}: {e}")))?;
-        let get = |i: usize| {
-            rec.get(i)
-                .and_then(|v| v.parse::<f64>().ok())
-                .filter(|v| v.is_finite())
+        let rec = rec.map_err(|e| Error::parse(source, e.to_string()))?;
+        n_rows += 1;
+        let line = rec.position().map(|p| p.line() as usize).unwrap_or(0);
+        // A cell is a number within the plausible range of its column (MEASURED_CELL_LIMITS);
+        // text, NaN, inf and absurd values make the row bad. Bad rows are counted and
+        // refused above MAX_BAD_ROW_FRACTION of the file.
+        let mut bad_cell: Option<String> = None;
+        let mut get = |i: usize, name: &str, limit: f64| {
+            let cell = rec.get(i).unwrap_or("");
+            match cell.parse::<f64>() {
+                Ok(v) if v.is_finite() && v.abs() <= limit => Some(v),
+                _ => {
+                    if bad_cell.is_none() {
+                        bad_cell = Some(format!(
+                            "column `{name}`: `{}` is not a number within +-{}",
+                            cell.chars().take(40).collect::<String>(),
+                            crate::error::num(limit)
+                        ));
+                    }
+                    None
+                }
+            }
+        };
+        let (lt, lp, lh, lu) = MEASURED_CELL_LIMITS;
+        let t_v = get(it, &map.time, lt);
+        let p_v = get(ip, &map.pitch, lp);
+        let h_v = get(ih, &map.plunge, lh);
+        let u_v = iu.and_then(|i| get(i, map.speed.as_deref().unwrap_or("speed"), lu));
+        if let Some(b) = bad_cell {
+            n_bad += 1;
+            if first_bad.is_none() {
+                first_bad = Some((line, b));
+            }
+        }
+        let get_cached = [t_v, p_v, h_v];
+        let get = |i: usize| -> Option<f64> {
+            if i == it {
+                get_cached[0]
+            } else if i == ip {
+                get_cached[1]
+            } else if i == ih {
+                get_cached[2]
+            } else {
+                u_v
+            }
         };
         let u = match iu {
             Some(i) => get(i),
@@ -208,15 +263,32 @@ pub fn parse_records(
             _ => groups[gi].2 += 1,
         }
     }
+    if let Some((line, why)) = first_bad {
+        if n_bad as f64 > MAX_BAD_ROW_FRACTION * n_rows as f64 {
+            return Err(Error::Parse {
+                file: source.to_string(),
+                line: Some(line),
+                message: format!(
+                    "{why}; {n_bad} of {n_rows} rows are not valid (more than {}% refused)",
+                    MAX_BAD_ROW_FRACTION * 100.0
+                ),
+            });
+        }
+    }
     let mut out = Vec::new();
     for (u, mut rows, dropped) in groups {
         rows.sort_by(|a, b| a[0].total_cmp(&b[0]));
         rows.dedup_by(|a, b| a[0] == b[0]);
         if rows.len() < 16 {
+            let what = if iu.is_some() {
+                format!("airspeed {} m/s", crate::error::num(u))
+            } else {
+                "the record".to_string()
+            };
             return Err(Error::invalid(
                 "rows",
                 format!(
-                    "{source}: airspeed {u} m/s has only {} valid rows (need 16)",
+                    "{source}: {what} has only {} valid rows (need 16)",
                     rows.len()
                 ),
             ));
@@ -578,12 +650,31 @@ pub fn fit_spring(x: &[f64], f: &[f64], powers: &[u32]) -> Result<SpringFit> {
             "non-finite value in the spring data",
         ));
     }
+    if let Some(p) = powers.iter().find(|&&p| p == 0 || p > 15) {
+        return Err(Error::invalid(
+            "powers",
+            format!("powers must be 1 to 15, got {p}"),
+        ));
+    }
     let a = DMatrix::from_fn(x.len(), powers.len(), |i, j| x[i].powi(powers[j] as i32));
+    if !a.iter().all(|v| v.is_finite() && v.abs() < 1e150) {
+        return Err(Error::invalid(
+            "data",
+            "x^p overflows for these displacements and powers (rescale x)",
+        ));
+    }
     let b = DVector::from_column_slice(f);
-    let svd = a.clone().svd(true, true);
+    let svd = a
+        .clone()
+        .try_svd(true, true, f64::EPSILON, SVD_ITERATIONS)
+        .ok_or_else(|| Error::NoConvergence {
+            procedure: "spring fit singular value decomposition".into(),
+            iterations: SVD_ITERATIONS,
+            residual: f64::INFINITY,
+        })?;
     let c = svd
         .solve(&b, 1e-12)
-        .map_err(|e| Error::Numerical(format!("spring fit: {e}")))?;
+        .map_err(|e| Error::numerical("spring fit (SVD)", e))?;
     let res: Vec<f64> = (0..x.len()).map(|i| f[i] - (a.row(i) * &c)[0]).collect();
     let mean = f.iter().sum::<f64>() / f.len() as f64;
     let ss_tot: f64 = f.iter().map(|v| (v - mean).powi(2)).sum();
@@ -651,12 +742,33 @@ pub fn identify_modes(
     let h = |shift: usize| DMatrix::from_fn(rows * m, cols, |r, c| data[r % m][r / m + c + shift]);
     let h0 = h(0);
     let h1 = h(1);
-    let svd = h0.svd(true, true);
+    if !h0.iter().chain(h1.iter()).all(|v| v.is_finite()) {
+        return Err(Error::invalid("signals", "the signals are not finite"));
+    }
+    let svd = h0
+        .try_svd(true, true, f64::EPSILON, SVD_ITERATIONS)
+        .ok_or_else(|| Error::NoConvergence {
+            procedure: "ERA singular value decomposition".into(),
+            iterations: SVD_ITERATIONS,
+            residual: f64::INFINITY,
+        })?;
+    let s = &svd.singular_values;
+    let r_needed = (2 * n_modes).min(s.len());
+    if s.is_empty() || s[0].is_nan() || s[0] <= 0.0 || s[r_needed - 1] <= 1e-12 * s[0] {
+        return Err(Error::invalid(
+            "signals",
+            format!(
+                "the record holds fewer than {} independent components (a flat or \
+                 single-frequency signal): nothing to identify for {n_modes} modes",
+                2 * n_modes
+            ),
+        ));
+    }
     let (u, vt) = (
         svd.u
-            .ok_or_else(|| Error::Numerical("ERA: SVD failed".into()))?,
+            .ok_or_else(|| Error::numerical("ERA (SVD)", "no left singular vectors"))?,
         svd.v_t
-            .ok_or_else(|| Error::Numerical("ERA: SVD failed".into()))?,
+            .ok_or_else(|| Error::numerical("ERA (SVD)", "no right singular vectors"))?,
     );
     let r = (2 * n_modes).min(svd.singular_values.len());
     let ur = u.columns(0, r);
@@ -664,7 +776,7 @@ pub fn identify_modes(
     let s_inv_sqrt =
         DMatrix::from_diagonal(&svd.singular_values.rows(0, r).map(|s| 1.0 / s.sqrt()));
     let a = &s_inv_sqrt * ur.transpose() * &h1 * vr.transpose() * &s_inv_sqrt;
-    let ev = a.complex_eigenvalues();
+    let ev = crate::stability::eigenvalues(&a)?;
     let mut modes: Vec<IdentifiedMode> = ev
         .iter()
         .filter(|z| z.im > 1e-9)

@@ -89,17 +89,20 @@ fn eigenvector(a: &DMatrix<Complex<f64>>, lambda: Complex<f64>) -> Result<DVecto
     });
     for _ in 0..INVERSE_ITERATIONS {
         let w = lu.solve(&v).ok_or_else(|| {
-            Error::Numerical(format!(
-                "singular shifted matrix in the eigenvector of {} {:+}i",
-                lambda.re, lambda.im
-            ))
+            Error::numerical(
+                "V-g eigenvectors",
+                format!(
+                    "singular shifted matrix in the eigenvector of {} {:+}i",
+                    lambda.re, lambda.im
+                ),
+            )
         })?;
         let nw = w.norm();
         if !(nw.is_finite() && nw > 0.0) {
-            return Err(Error::Numerical(format!(
-                "non-finite eigenvector of {} {:+}i",
-                lambda.re, lambda.im
-            )));
+            return Err(Error::numerical(
+                "V-g eigenvectors",
+                format!("non-finite eigenvector of {} {:+}i", lambda.re, lambda.im),
+            ));
         }
         v = w / Complex::new(nw, 0.0);
     }
@@ -112,8 +115,9 @@ fn eigenvector(a: &DMatrix<Complex<f64>>, lambda: Complex<f64>) -> Result<DVecto
 pub fn eigenpairs(j: &DMatrix<f64>, scale: &[f64]) -> Result<(Vec<Eigenpair>, Vec<f64>)> {
     let n = j.nrows();
     if scale.len() != n || scale.iter().any(|s| !(s.is_finite() && *s > 0.0)) {
-        return Err(Error::Numerical(
-            "eigenpairs: one finite positive scale per state is needed".into(),
+        return Err(Error::numerical(
+            "V-g eigenpairs",
+            "one finite positive scale per state is needed",
         ));
     }
     let ev = eigenvalues(j)?;

@@ -141,6 +141,9 @@ impl<'a> Shooting<'a> {
             return Err(SolveError::WorkLimit);
         }
         self.flows.set(k);
+        if crate::interrupt::requested() {
+            return Err(SolveError::Fatal("interrupted".into()));
+        }
         if self.steps.get() > MAX_STEPS_PER_PERIOD {
             return Err(SolveError::Fatal(format!(
                 "one period needs {} time steps (more than {MAX_STEPS_PER_PERIOD}): increase \
@@ -381,10 +384,13 @@ pub(crate) fn tangent(
     let t = a
         .lu()
         .solve(&rhs)
-        .ok_or_else(|| Error::Numerical("singular tangent system".into()))?;
+        .ok_or_else(|| Error::numerical("continuation tangent", "singular tangent system"))?;
     let nrm = wnorm(&t, w);
     if !(nrm.is_finite() && nrm > 0.0) {
-        return Err(Error::Numerical("degenerate tangent".into()));
+        return Err(Error::numerical(
+            "continuation tangent",
+            "degenerate tangent",
+        ));
     }
     Ok(t / nrm)
 }
