@@ -46,7 +46,21 @@ fn main() -> Result<(), stallflutter::Error> {
                     continue;
                 }
                 let (s, ms) = run(u, p, dt, events);
-                let s = s?;
+                let s = match s {
+                    Ok(s) => s,
+                    // Steps above the resolvable bound of the model (docs/reliability.md) are
+                    // refused by the library.
+                    Err(stallflutter::Error::Invalid { field, .. }) if field == "dt" => {
+                        println!(
+                            "| {u} | {p} | {} | {} | refused (step bound) | | | | | | | |",
+                            if events { "located" } else { "step ends" },
+                            dt * 1e3
+                        );
+                        prev = None;
+                        continue;
+                    }
+                    Err(e) => return Err(e),
+                };
                 let m = &s.summary;
                 let pp = m.pitch_pp_deg;
                 let err = (pp - reference).abs();
