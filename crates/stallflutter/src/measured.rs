@@ -453,8 +453,9 @@ pub struct FitLine {
     pub speeds_m_s: [f64; 2],
 }
 
-/// The least-squares line through `pts` (at least two distinct abscissae).
-pub fn line_fit(pts: &[(f64, f64)]) -> Option<FitLine> {
+/// Least-squares line `y = a + b x` through `pts`: `(a, b, mean x, sum (x - mean x)^2)`;
+/// `None` with fewer than two points or a single abscissa.
+fn least_squares(pts: &[(f64, f64)]) -> Option<(f64, f64, f64, f64)> {
     let n = pts.len();
     if n < 2 {
         return None;
@@ -467,10 +468,16 @@ pub fn line_fit(pts: &[(f64, f64)]) -> Option<FitLine> {
         return None;
     }
     let b = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum::<f64>() / sxx;
+    Some((my - b * mx, b, mx, sxx))
+}
+
+/// The least-squares line through `pts` (at least two distinct abscissae).
+pub fn line_fit(pts: &[(f64, f64)]) -> Option<FitLine> {
+    let (a, b, _, _) = least_squares(pts)?;
     let lo = pts.iter().map(|p| p.0).fold(f64::INFINITY, f64::min);
     let hi = pts.iter().map(|p| p.0).fold(f64::NEG_INFINITY, f64::max);
     Some(FitLine {
-        coefficients: [my - b * mx, b],
+        coefficients: [a, b],
         speeds_m_s: [lo, hi],
     })
 }
@@ -478,22 +485,12 @@ pub fn line_fit(pts: &[(f64, f64)]) -> Option<FitLine> {
 /// Zero crossing `x0 = -a/b` of a least-squares line `y = a + b x` with its one-sigma
 /// uncertainty (delta method from the fit's covariance).
 pub fn line_zero(pts: &[(f64, f64)]) -> Option<(f64, f64)> {
-    let n = pts.len();
-    if n < 2 {
-        return None;
-    }
-    let nf = n as f64;
-    let mx = pts.iter().map(|p| p.0).sum::<f64>() / nf;
-    let my = pts.iter().map(|p| p.1).sum::<f64>() / nf;
-    let sxx: f64 = pts.iter().map(|p| (p.0 - mx).powi(2)).sum();
-    if sxx <= 0.0 {
-        return None;
-    }
-    let b = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum::<f64>() / sxx;
+    let (a, b, mx, sxx) = least_squares(pts)?;
     if b == 0.0 {
         return None;
     }
-    let a = my - b * mx;
+    let n = pts.len();
+    let nf = n as f64;
     let x0 = -a / b;
     let s2 = if n > 2 {
         pts.iter().map(|p| (p.1 - a - b * p.0).powi(2)).sum::<f64>() / (nf - 2.0)
