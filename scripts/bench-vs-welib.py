@@ -9,17 +9,21 @@ the loads of the last two cycles at 360 samples per cycle.
   switches, automatic step). Net time = median CPU time of the process minus the median CPU
   time of the same process running one cycle (start-up: exec, case parsing).
 * welib (E. Branlard, https://github.com/ebranlard/welib): `welib.airfoils.DynamicStall`,
-  the 4-state Hansen-Gaunaa-Madsen (MHH/HGM) model integrated by scipy's `solve_ivp` (RK45,
-  default tolerances) as in `dynstall_mhh_sim(method='continuous')`, evaluated at the same
-  output samples, on a static polar with the same Kirchhoff separation law as the BL case
-  (Table 2 constants). Net time = median of in-process CPU times (`time.process_time`; the
-  Python import is excluded).
+  the 4-state Hansen-Gaunaa-Madsen (MHH/HGM) model, on a static polar with the same Kirchhoff
+  separation law as the BL case (Table 2 constants), timed two ways (net time = median of
+  in-process CPU times, `time.process_time`; the Python import is excluded):
+  - API: `dynstall_mhh_sim(time, u, p)`, welib's documented entry point (scipy `solve_ivp`,
+    RK45 at default tolerances, then a pandas DataFrame of the outputs), with `time` = 0 and
+    the output samples, so it integrates the same 20 s and returns the same samples;
+  - core: the same `solve_ivp` call on `dynstall_mhh_dxdt` and `dynstall_mhh_outputs` at the
+    samples, without the DataFrame: a lower bound on welib's time that no welib user gets
+    from its API.
 
 All times are CPU times (user + system), not wall times, so that a loaded machine inflates
 them less (both programs are single-threaded).
 
-The ratio is welib / stallflutter on the net times. The models differ (4 vs 12 states); the
-task and its outputs are the same.
+The ratios are welib / stallflutter on the net times, for both welib timings. The models
+differ (4 vs 12 states); the task and its outputs are the same.
 
 Usage (from the repository root, after `cargo build --release`):
 
@@ -113,8 +117,15 @@ def run_welib(np, ds, polar_cls):
     sol = solve_ivp(lambda t, x: ds.dynstall_mhh_dxdt(t, x, u, p), t_span=[0.0, DURATION],
                     y0=x0, t_eval=t_out)
     cl_out = [ds.dynstall_mhh_outputs(t, sol.y[:, i], u, p)[0] for i, t in enumerate(t_out)]
-    elapsed = time.process_time() - t0
-    return elapsed, sol.nfev, max(cl_out)
+    core = time.process_time() - t0
+    # The API: the same integration (t_span from 0, t_eval = the samples) and outputs.
+    t0 = time.process_time()
+    df = ds.dynstall_mhh_sim(np.concatenate([[0.0], t_out]), u, p)
+    api = time.process_time() - t0
+    cl_api = float(df["Cl_[-]"].to_numpy()[1:].max())
+    if abs(cl_api - max(cl_out)) > 1e-9:
+        raise SystemExit(f"welib API and core disagree: Cl_max {cl_api} vs {max(cl_out)}")
+    return core, api, sol.nfev, max(cl_out)
 
 
 def main():
@@ -144,10 +155,13 @@ def main():
           f"{1e3 * t_start:.1f} ms, net {1e3 * net_ours:.2f} ms (median of {a.repeat})")
 
     runs = [run_welib(np, ds, Polar) for _ in range(a.repeat)]
-    net_welib = statistics.median(r[0] for r in runs)
-    print(f"welib MHH (solve_ivp RK45): {runs[0][1]} right-hand sides, Cl_max "
-          f"{runs[0][2]:.4f}; net {1e3 * net_welib:.1f} ms (median of {a.repeat})")
-    print(f"ratio welib / stallflutter (net): {net_welib / net_ours:.0f}x")
+    core = statistics.median(r[0] for r in runs)
+    api = statistics.median(r[1] for r in runs)
+    print(f"welib MHH (solve_ivp RK45): {runs[0][2]} right-hand sides, Cl_max "
+          f"{runs[0][3]:.4f}; API dynstall_mhh_sim net {1e3 * api:.1f} ms, core (solve_ivp and "
+          f"output function only) net {1e3 * core:.1f} ms (medians of {a.repeat})")
+    print(f"ratio welib / stallflutter (net): API {api / net_ours:.0f}x, "
+          f"core {core / net_ours:.0f}x")
     return 0
 
 

@@ -168,11 +168,16 @@ pub fn run(a: PitchingArgs) -> Result<()> {
     let (cycle, summary) = model.pitching_record(mach, &motion, &opt, frame.as_ref())?;
     let elapsed = t0.elapsed().as_secs_f64();
     if !cycle.converged {
-        eprintln!(
-            "warning: the cycle did not converge in {} cycles (last two differ by {:.3e} > {:.1e}); \
-             the last cycle is reported",
-            cycle.cycles, cycle.cycle_difference, opt.tolerance
-        );
+        match cycle.cycle_difference {
+            Some(d) => eprintln!(
+                "warning: the cycle did not converge in {} cycles (last two differ by {d:.3e} > {:.1e}); \
+                 the last cycle is reported",
+                cycle.cycles, opt.tolerance
+            ),
+            None => eprintln!(
+                "warning: one cycle was run, so its convergence is unknown; it is reported"
+            ),
+        }
     }
     let cmp = summary.comparison.as_ref();
     let s = &cycle.summary;
@@ -191,11 +196,15 @@ pub fn run(a: PitchingArgs) -> Result<()> {
         model.aero_kind().as_str()
     );
     outln!(
-        "  {} samples ({} steps) per cycle, {} cycles, last two differ by {:.2e} ({}), {:.3} s",
+        "  {} samples ({} steps) per cycle, {} cycles, {} ({}), {:.3} s",
         cycle.steps_per_cycle,
         cycle.integration_steps_per_cycle,
         cycle.cycles,
-        cycle.cycle_difference,
+        cycle
+            .cycle_difference
+            .map_or("one cycle, nothing to compare".to_string(), |d| format!(
+                "last two differ by {d:.2e}"
+            )),
         if cycle.converged {
             "converged"
         } else {

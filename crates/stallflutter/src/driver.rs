@@ -395,8 +395,9 @@ pub struct PitchingCycle {
     pub cycles: usize,
     /// Whether the last two cycles agree within the tolerance.
     pub converged: bool,
-    /// `max |C_j - C_{j-1}|` of Cn, Cm and Cl over the samples of the last two cycles.
-    pub cycle_difference: f64,
+    /// `max |C_j - C_{j-1}|` of Cn, Cm and Cl over the samples of the last two cycles; `None`
+    /// when only one cycle was run (nothing to compare it with).
+    pub cycle_difference: Option<f64>,
     /// Extremes and means of the last cycle.
     pub summary: CycleSummary,
     /// The last cycle, `steps_per_cycle + 1` samples from phase -90 to 270 deg (closed loop).
@@ -452,6 +453,12 @@ impl Kinematics {
     /// (1/s).
     pub fn at_with_q_rate(&self, t: f64) -> (f64, AeroInput, f64) {
         let (s, c) = self.phase(t).sin_cos();
+        self.at_phase(s, c)
+    }
+
+    /// [`Kinematics::at_with_q_rate`] from `sin phi` and `cos phi`.
+    #[inline]
+    fn at_phase(&self, s: f64, c: f64) -> (f64, AeroInput, f64) {
         let th = self.theta0 + self.theta1 * s;
         let thd = self.theta1 * self.omega * c;
         let thdd = -self.theta1 * self.omega * self.omega * s;
@@ -478,6 +485,64 @@ struct Prescribed<'a, A: AeroModel> {
     slaved: Slaving,
     /// The motion at the last two times asked for (the stages of a step share their times).
     memo: std::cell::Cell<[(f64, AeroInput, f64); 2]>,
+    /// Phase rotations by the regular stage offsets, see [`Prescribed::motion`].
+    clock: PhaseClock,
+}
+
+/// `sin phi`, `cos phi` of the motion at successive stage times by rotation instead of by
+/// `sin_cos`: a regular step's stages sit at `t0 + h/2` and `t0 + h`, so from the last time asked
+/// for the next one is usually `h/2` (or `h`) later, and `sin(phi + d)`, `cos(phi + d)` follow
+/// from the angle-addition formulas with `sin(omega d)`, `cos(omega d)` computed once. A libm
+/// `sin_cos` of a phase of hundreds of radians cost about a sixth of a pitching run (measured,
+/// docs/performance.md). Any other time, and every [`PhaseClock::REANCHOR`]-th rotation, is
+/// computed directly: each rotation takes the offset as exactly `h/2` (or `h`) where the stage
+/// time carries the rounding of `t` (an ulp, 3.6e-15 s at 20 s), so the phase stays within a few
+/// 1e-12 rad of the direct evaluation (whose own argument rounding is ~1e-13 rad there).
+struct PhaseClock {
+    omega: f64,
+    /// `(d, sin(omega d), cos(omega d))` for `d = h/2` and `d = h`.
+    rot: [(f64, f64, f64); 2],
+    /// The last time evaluated, its `sin phi`, `cos phi` and the rotations since a direct one.
+    last: std::cell::Cell<(f64, f64, f64, u32)>,
+}
+
+impl PhaseClock {
+    /// Rotations in a row before a direct evaluation.
+    const REANCHOR: u32 = 32;
+
+    fn new(kin: &Kinematics, step: f64) -> Self {
+        let omega = kin.omega();
+        let rot = [0.5 * step, step].map(|d| {
+            let (s, c) = (omega * d).sin_cos();
+            (d, s, c)
+        });
+        Self {
+            omega,
+            rot,
+            last: std::cell::Cell::new((f64::NAN, 0.0, 0.0, 0)),
+        }
+    }
+
+    /// `(sin phi(t), cos phi(t))`.
+    #[inline]
+    fn sin_cos(&self, t: f64) -> (f64, f64) {
+        let (t_a, s_a, c_a, n) = self.last.get();
+        let d = t - t_a;
+        // Two stage times a regular offset apart differ from it by the rounding of `t` only.
+        let tol = 8.0 * f64::EPSILON * t.abs().max(1e-300);
+        if n < Self::REANCHOR {
+            for &(step, sd, cd) in &self.rot {
+                if (d - step).abs() <= tol {
+                    let (s, c) = (s_a * cd + c_a * sd, c_a * cd - s_a * sd);
+                    self.last.set((t, s, c, n + 1));
+                    return (s, c);
+                }
+            }
+        }
+        let (s, c) = (self.omega * t - 0.5 * PI).sin_cos();
+        self.last.set((t, s, c, 0));
+        (s, c)
+    }
 }
 
 impl<A: AeroModel> Prescribed<'_, A> {
@@ -490,7 +555,8 @@ impl<A: AeroModel> Prescribed<'_, A> {
                 return (e.1, e.2);
             }
         }
-        let (_, inp, qd) = self.kin.at_with_q_rate(t);
+        let (s, c) = self.clock.sin_cos(t);
+        let (_, inp, qd) = self.kin.at_phase(s, c);
         m[1] = m[0];
         m[0] = (t, inp, qd);
         self.memo.set(m);
@@ -512,7 +578,9 @@ impl<A: AeroModel> Hybrid<MAX_AERO_STATES> for Prescribed<'_, A> {
 
     #[inline]
     fn advance_mode(&self, mode: &A::Mode, elapsed: f64) -> A::Mode {
-        self.aero.advance(mode, elapsed)
+        // The stages evaluate derivatives and guards only (the samples advance their own mode
+        // with `advance`).
+        self.aero.advance_clock(mode, elapsed)
     }
 
     #[inline]
@@ -627,6 +695,7 @@ pub fn run_pitching<A: AeroModel>(
         kin,
         slaved: Slaving::of(aero, 0),
         memo: std::cell::Cell::new([(f64::NAN, AeroInput::default(), 0.0); 2]),
+        clock: PhaseClock::new(&kin, period / nint as f64),
     };
     let mut st = ExpStepper::new(sys, period / nint as f64, Scheme::Etdrk4, 0.0, x, mode);
 
@@ -763,7 +832,7 @@ pub fn run_pitching<A: AeroModel>(
         integration_steps_per_cycle: nint,
         cycles,
         converged: diff < opt.tolerance,
-        cycle_difference: diff,
+        cycle_difference: diff.is_finite().then_some(diff),
         summary,
         samples: cur,
         work: st.stats,
@@ -833,5 +902,45 @@ mod tests {
         let e = 1e-6;
         let fd = (k0.at(0.01 + e).1.alpha - k0.at(0.01 - e).1.alpha) / (2.0 * e);
         assert!((inp.alpha_dot - fd).abs() < 1e-6, "{} {fd}", inp.alpha_dot);
+    }
+
+    /// The rotated phases of the stage times equal direct `sin_cos` to 4e-12 over 20 s of
+    /// 90-step cycles (k = 0.1 at 102 m/s: phases up to 670 rad), through the re-anchoring, an
+    /// irregular time (a located event) and the shortened step at a cycle's end.
+    #[test]
+    fn phase_clock_matches_direct_evaluation() {
+        let m = PitchingMotion {
+            mean_deg: 12.0,
+            amplitude_deg: 10.0,
+            reduced_frequency: 0.1,
+            axis: 0.25,
+        };
+        let kin = Kinematics::new(&m, 102.0, 0.61);
+        let period = 2.0 * PI / kin.omega();
+        let h = period / 90.0;
+        let clock = PhaseClock::new(&kin, h);
+        let (mut t, mut worst, mut rotated) = (0.0_f64, 0.0_f64, 0usize);
+        let mut check = |t: f64| {
+            let (s, c) = clock.sin_cos(t);
+            let (s0, c0) = kin.phase(t).sin_cos();
+            worst = worst.max((s - s0).abs()).max((c - c0).abs());
+            rotated += usize::from(clock.last.get().3 > 0);
+        };
+        let mut j = 0;
+        while t < 20.0 {
+            check(t + 0.5 * h);
+            check(t + h);
+            // Every 37th step an event cuts the step at 0.3 of its length.
+            t += if j % 37 == 36 { 0.3 * h } else { h };
+            j += 1;
+        }
+        // At most 32 rotations of an ulp of `t` each (3.6e-15 s x omega = 33 rad/s): 3.8e-12.
+        assert!(worst < 4e-12, "largest difference {worst:e}");
+        // Most stage times are rotated (the rest: re-anchoring and the steps after events).
+        assert!(
+            rotated as f64 > 0.9 * (2 * j) as f64,
+            "{rotated} of {}",
+            2 * j
+        );
     }
 }

@@ -208,8 +208,9 @@ pub struct PitchingRecord {
     pub cycles: usize,
     /// Whether the last two cycles agree within the tolerance.
     pub converged: bool,
-    /// `max |C_j - C_{j-1}|` of Cn, Cm and Cl over the last two cycles.
-    pub cycle_difference: f64,
+    /// `max |C_j - C_{j-1}|` of Cn, Cm and Cl over the last two cycles; `null` when only one
+    /// cycle was run.
+    pub cycle_difference: Option<f64>,
     /// Output samples per cycle.
     pub steps_per_cycle: usize,
     /// Integration steps per cycle (the step policy of [`crate::driver`]).

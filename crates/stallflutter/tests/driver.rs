@@ -39,10 +39,14 @@ fn in_phase_slope(c: &PitchingCycle) -> f64 {
 fn deep_stall_cycle_is_periodic() {
     // Frame 10022 conditions (deep stall, vortex shedding every cycle).
     let c = run(AeroKind::Bl, 0.301, 0.098, 12.0, 9.9, 0.25);
-    assert!(c.converged, "difference {}", c.cycle_difference);
+    assert!(c.converged, "difference {:?}", c.cycle_difference);
     // Last two cycles agree to the driver tolerance 1e-6 in Cn, Cm, Cl at every sample
     // (measured 1.5e-8 after 4 cycles).
-    assert!(c.cycle_difference < 1e-6, "{}", c.cycle_difference);
+    assert!(
+        c.cycle_difference.is_some_and(|d| d < 1e-6),
+        "{:?}",
+        c.cycle_difference
+    );
     assert!(c.cycles >= 3);
     // The reported loop closes: the sample at phase 270 equals the one at -90 (same tolerance).
     let (a, b) = (&c.samples[0], c.samples.last().unwrap());

@@ -780,10 +780,19 @@ impl AeroModel for BeddoesLeishman {
 
     #[inline]
     fn advance(&self, mode: &BlMode, elapsed: f64) -> BlMode {
+        let mut m = self.advance_clock(mode, elapsed);
+        if m.tau_running {
+            m.cmv_factor = self.cmv_factor(m.tau_v);
+        }
+        m
+    }
+
+    /// `tau_v` only; `cmv_factor` (read by the loads alone) is left as it was.
+    #[inline]
+    fn advance_clock(&self, mode: &BlMode, elapsed: f64) -> BlMode {
         let mut m = *mode;
         if m.tau_running {
             m.tau_v += self.w * elapsed;
-            m.cmv_factor = self.cmv_factor(m.tau_v);
         }
         m
     }
@@ -892,7 +901,7 @@ impl AeroModel for BeddoesLeishman {
         };
         let cnp_abs = x[X_CN_PRIME].abs();
         let fa = x[X_FA];
-        let advanced = self.advance(mode, dt).tau_v;
+        let advanced = self.advance_clock(mode, dt).tau_v;
         let mut tau = advanced;
         let mut running = mode.tau_running;
         let phase = match mode.phase {

@@ -168,6 +168,14 @@ pub trait AeroModel {
         *mode
     }
 
+    /// [`AeroModel::advance`] for a right-hand side that needs only the derivatives and the
+    /// guards: what [`AeroModel::loads`] alone reads may be left stale (for the BL model, the
+    /// vortex's moment arm of Eq. 24, a cosine). The prescribed-motion driver advances its stage
+    /// modes with it; everything that evaluates loads uses [`AeroModel::advance`].
+    fn advance_clock(&self, mode: &Self::Mode, elapsed: f64) -> Self::Mode {
+        self.advance(mode, elapsed)
+    }
+
     /// Coefficients from states and motion. They do not depend on rates, so the structural
     /// accelerations (and hence `alpha'`) follow without an algebraic loop.
     fn loads(&self, x: &[f64], alpha: f64, q: f64, mode: &Self::Mode, branch: Branch) -> AeroLoads;
@@ -405,6 +413,18 @@ impl AeroModel for AnyAero {
             self,
             mode,
             |m, md| AnyMode::Bl(m.advance(md, elapsed)),
+            |_u, _ud| *mode,
+            |_s| *mode,
+            *mode
+        )
+    }
+
+    #[inline]
+    fn advance_clock(&self, mode: &AnyMode, elapsed: f64) -> AnyMode {
+        dispatch!(
+            self,
+            mode,
+            |m, md| AnyMode::Bl(m.advance_clock(md, elapsed)),
             |_u, _ud| *mode,
             |_s| *mode,
             *mode
