@@ -267,6 +267,10 @@ pub struct BlMode {
     pub tf: f64,
     /// Vortex decay `T_v` (semichords) in this mode.
     pub tv: f64,
+    /// `2U/c / T_f` (1/s): the rate of the separation-point lag, kept with `T_f`.
+    pub rate_f: f64,
+    /// `2U/c / T_v` (1/s): the vortex decay rate, kept with `T_v`.
+    pub rate_v: f64,
     /// `Cv` is active (`tau_v < 2 T_vl`).
     pub cv_active: bool,
     /// Angle of attack where the mode was last updated (rad), for
@@ -303,6 +307,17 @@ pub struct BeddoesLeishman {
     /// `alpha_E = e1 x1 + e2 x2`, Eq. 12.
     e1: f64,
     e2: f64,
+    /// The input coefficients of Eq. 5, `4/M`, `1/M` and `7/(12 M)`.
+    in_4m: f64,
+    in_1m: f64,
+    in_7m: f64,
+    /// Reciprocals the right-hand side multiplies by (a division costs ~10 multiplications):
+    /// `2U/c / T_p`, `2 (2U/c) / T_f0` (1/s), `1/Cn_alpha`, `1/S1`, `1/S2` (1/deg).
+    rate_p: f64,
+    rate_fb: f64,
+    inv_cn_alpha: f64,
+    inv_s1: f64,
+    inv_s2: f64,
     x_ea: f64,
     /// `m` of `sin(pi f^m)` when it is a small positive integer (powered by multiplication).
     m_int: Option<u32>,
@@ -315,9 +330,8 @@ pub struct BeddoesLeishman {
 #[derive(Debug, Clone, Copy)]
 struct Terms {
     loads: AeroLoads,
-    /// Potential normal force `Cn_p` and moment `Cm_p`.
+    /// Potential normal force `Cn_p` (the moment `Cm_p` is computed with the loads only).
     cnp: f64,
-    cmp: f64,
     /// Effective angle of attack `alpha_E` (rad).
     ae: f64,
     /// Kirchhoff factor `((1 + sqrt f_a)/2)^2` and its derivative in `f_a`.
@@ -391,6 +405,14 @@ impl BeddoesLeishman {
             c28: (7.0 / (12.0 * m)) / (k_qm * ti),
             e1: beta2 * w * a1 * b1,
             e2: beta2 * w * a2 * b2,
+            in_4m: 4.0 / m,
+            in_1m: 1.0 / m,
+            in_7m: 7.0 / (12.0 * m),
+            rate_p: w / p.tp,
+            rate_fb: 2.0 * w / p.tf0,
+            inv_cn_alpha: 1.0 / p.cn_alpha,
+            inv_s1: 1.0 / p.s1_deg,
+            inv_s2: 1.0 / p.s2_deg,
             a,
             p: p.clone(),
             opt,
@@ -444,22 +466,34 @@ impl BeddoesLeishman {
     /// Potential (attached-flow) coefficients `(Cn_p, Cm_p)` (Eq. 5).
     #[inline]
     pub fn potential(&self, x: &[f64], alpha: f64, q: f64) -> (f64, f64) {
-        let m = self.mach;
-        let cn = self.c11 * x[0]
+        (
+            self.potential_cn(x, alpha, q),
+            self.potential_cm(x, alpha, q),
+        )
+    }
+
+    /// `Cn_p` of Eq. 5 (the derivatives need only this one).
+    #[inline]
+    fn potential_cn(&self, x: &[f64], alpha: f64, q: f64) -> f64 {
+        self.c11 * x[0]
             + self.c12 * x[1]
             + self.c13 * x[2]
             + self.c14 * x[3]
-            + (4.0 / m) * alpha
-            + (1.0 / m) * q;
-        let cm = self.c21 * x[0]
+            + self.in_4m * alpha
+            + self.in_1m * q
+    }
+
+    /// `Cm_p` of Eq. 5.
+    #[inline]
+    fn potential_cm(&self, x: &[f64], alpha: f64, q: f64) -> f64 {
+        self.c21 * x[0]
             + self.c22 * x[1]
             + self.c25 * x[4]
             + self.c26 * x[5]
             + self.c27 * x[6]
             + self.c28 * x[7]
-            - (1.0 / m) * alpha
-            - (7.0 / (12.0 * m)) * q;
-        (cn, cm)
+            - self.in_1m * alpha
+            - self.in_7m * q
     }
 
     /// Effective circulatory angle of attack `alpha_E` (rad), Eq. 12.
@@ -474,12 +508,13 @@ impl BeddoesLeishman {
         if let Some(t) = &self.table {
             return t.f(alpha_rad, alpha1_deg);
         }
-        kirchhoff_f(
-            alpha_rad.to_degrees(),
-            alpha1_deg,
-            self.p.s1_deg,
-            self.p.s2_deg,
-        )
+        // Eq. 15 as `kirchhoff_f`, multiplying by the reciprocals of S1 and S2.
+        let a = alpha_rad.to_degrees().abs();
+        if a <= alpha1_deg {
+            1.0 - 0.3 * ((a - alpha1_deg) * self.inv_s1).exp()
+        } else {
+            0.04 + 0.66 * ((alpha1_deg - a) * self.inv_s2).exp()
+        }
     }
 
     #[inline]
@@ -553,6 +588,8 @@ impl BeddoesLeishman {
             increasing: s,
             tf,
             tv,
+            rate_f: self.w / tf,
+            rate_v: self.w / tv,
             cv_active: tau_v < 2.0 * self.p.tvl,
             prev_alpha: alpha,
             cmv_factor: self.cmv_factor(tau_v),
@@ -592,13 +629,12 @@ impl BeddoesLeishman {
     /// empty (see [`BeddoesLeishman::with_loads`]).
     #[inline]
     fn shared(&self, x: &[f64], alpha: f64, q: f64) -> Terms {
-        let (cnp, cmp) = self.potential(x, alpha, q);
+        let cnp = self.potential_cn(x, alpha, q);
         let ae = self.alpha_e(x);
         if !self.full() {
             return Terms {
                 loads: AeroLoads::default(),
                 cnp,
-                cmp,
                 ae,
                 kf: 1.0,
                 dkf: 0.0,
@@ -610,7 +646,6 @@ impl BeddoesLeishman {
         Terms {
             loads: AeroLoads::default(),
             cnp,
-            cmp,
             ae,
             kf: hk * hk,
             dkf: hk / (2.0 * sf),
@@ -636,8 +671,8 @@ impl BeddoesLeishman {
         branch: Branch,
         t: &mut Terms,
     ) {
-        let _ = q;
-        let (cnp, cmp, ae) = (t.cnp, t.cmp, t.ae);
+        let (cnp, ae) = (t.cnp, t.ae);
+        let cmp = self.potential_cm(x, alpha, q);
         if !self.full() {
             let cm_ea = cmp + cnp * (self.x_ea - 0.25);
             t.loads = AeroLoads {
@@ -705,12 +740,11 @@ impl BeddoesLeishman {
             return;
         }
         let p = &self.p;
-        let w = self.w;
-        dx[X_CN_PRIME] = w * (t.cnp - x[X_CN_PRIME]) / p.tp;
+        dx[X_CN_PRIME] = self.rate_p * (t.cnp - x[X_CN_PRIME]);
         let fa = x[X_FA];
         let a1 = self.alpha1_deg(mode, fa);
-        dx[X_FA] = w * (self.f_of(x[X_CN_PRIME] / p.cn_alpha, a1) - fa) / mode.tf;
-        dx[X_FB] = w * 2.0 * (self.f_of(alpha, a1) - x[X_FB]) / p.tf0;
+        dx[X_FA] = mode.rate_f * (self.f_of(x[X_CN_PRIME] * self.inv_cn_alpha, a1) - fa);
+        dx[X_FB] = self.rate_fb * (self.f_of(alpha, a1) - x[X_FB]);
         match self.opt.vortex_lift {
             VortexLift::Increment => {
                 let cv_dot = if mode.cv_active {
@@ -719,7 +753,7 @@ impl BeddoesLeishman {
                 } else {
                     0.0
                 };
-                dx[X_CNV] = cv_dot - w * x[X_CNV] / mode.tv;
+                dx[X_CNV] = cv_dot - mode.rate_v * x[X_CNV];
             }
             VortexLift::Lag => {
                 let cv = if mode.cv_active {
@@ -727,7 +761,7 @@ impl BeddoesLeishman {
                 } else {
                     0.0
                 };
-                dx[X_CNV] = w * (cv - x[X_CNV]) / mode.tv;
+                dx[X_CNV] = mode.rate_v * (cv - x[X_CNV]);
             }
         }
     }

@@ -178,6 +178,10 @@ impl AeroModel for PolarBl {
         self.inner.advance(mode, elapsed)
     }
 
+    fn advance_clock(&self, mode: &BlMode, elapsed: f64) -> BlMode {
+        self.inner.advance_clock(mode, elapsed)
+    }
+
     #[inline]
     fn loads(&self, x: &[f64], alpha: f64, q: f64, mode: &BlMode, branch: Branch) -> AeroLoads {
         let mut l = self.inner.loads(x, alpha - self.alpha0, q, mode, branch);
