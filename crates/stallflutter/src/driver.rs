@@ -484,9 +484,30 @@ struct Prescribed<'a, A: AeroModel> {
     kin: Kinematics,
     slaved: Slaving,
     /// The motion at the last two times asked for (the stages of a step share their times).
-    memo: std::cell::Cell<[(f64, AeroInput, f64); 2]>,
+    memo: Memo,
     /// Phase rotations by the regular stage offsets, see [`Prescribed::motion`].
     clock: PhaseClock,
+}
+
+/// The motion (inputs and `q'`) at the last two times asked for.
+struct Memo {
+    t: [std::cell::Cell<f64>; 2],
+    v: [std::cell::Cell<(AeroInput, f64)>; 2],
+    /// The entry written first (replaced next).
+    older: std::cell::Cell<usize>,
+}
+
+impl Default for Memo {
+    fn default() -> Self {
+        Self {
+            t: [
+                std::cell::Cell::new(f64::NAN),
+                std::cell::Cell::new(f64::NAN),
+            ],
+            v: Default::default(),
+            older: std::cell::Cell::new(0),
+        }
+    }
 }
 
 /// `sin phi`, `cos phi` of the motion at successive stage times by rotation instead of by
@@ -547,19 +568,22 @@ impl PhaseClock {
 
 impl<A: AeroModel> Prescribed<'_, A> {
     /// [`Kinematics::at_with_q_rate`] (inputs and `q'`), remembered for the last two times.
-    #[inline]
+    #[inline(always)]
     fn motion(&self, t: f64) -> (AeroInput, f64) {
-        let mut m = self.memo.get();
-        for e in &m {
-            if e.0.to_bits() == t.to_bits() {
-                return (e.1, e.2);
+        let m = &self.memo;
+        for k in 0..2 {
+            if m.t[k].get().to_bits() == t.to_bits() {
+                return m.v[k].get();
             }
         }
         let (s, c) = self.clock.sin_cos(t);
         let (_, inp, qd) = self.kin.at_phase(s, c);
-        m[1] = m[0];
-        m[0] = (t, inp, qd);
-        self.memo.set(m);
+        // Replace the older entry. The entries are separate cells: copying the whole memo in
+        // and out of one cell stalled on store forwarding (a sixth of the run, perf).
+        let k = m.older.get();
+        m.t[k].set(t);
+        m.v[k].set((inp, qd));
+        m.older.set(1 - k);
         (inp, qd)
     }
 }
@@ -694,7 +718,7 @@ pub fn run_pitching<A: AeroModel>(
         aero,
         kin,
         slaved: Slaving::of(aero, 0),
-        memo: std::cell::Cell::new([(f64::NAN, AeroInput::default(), 0.0); 2]),
+        memo: Memo::default(),
         clock: PhaseClock::new(&kin, period / nint as f64),
     };
     let mut st = ExpStepper::new(sys, period / nint as f64, Scheme::Etdrk4, 0.0, x, mode);

@@ -968,10 +968,16 @@ pub struct Aeroelastic<'a, A: AeroModel> {
     slaved: Slaving,
 }
 
-/// The slaved stiff states of a model, with their index in the system's state vector.
+/// The slaved stiff states of a model, as coefficient arrays over the system's state vector:
+/// the offset of state `i` is `s_i = -(alpha c_alpha[i] + q c_q[i])`, zero for the others.
+///
+/// Whole-array loops (not a list of indices): the arrays they write are read as pairs by the
+/// vectorised loops that follow, and a pair of 8-byte stores under a 16-byte load defeats the
+/// CPU's store forwarding (measured: a third of the stage evaluation's time, docs/performance.md).
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Slaving {
-    list: [(usize, SlavedInput, f64); MAX_AERO_STATES],
+    c_alpha: [f64; MAX_STATES],
+    c_q: [f64; MAX_STATES],
     n: usize,
 }
 
@@ -984,11 +990,16 @@ impl Slaving {
             rate: -1.0,
         }; MAX_AERO_STATES];
         let n = aero.slaved_states(&mut raw);
-        let mut list = [(0, SlavedInput::Alpha, 0.0); MAX_AERO_STATES];
-        for (o, r) in list.iter_mut().zip(&raw[..n]) {
-            *o = (first + r.index, r.input, 1.0 / r.rate);
+        let mut c_alpha = [0.0; MAX_STATES];
+        let mut c_q = [0.0; MAX_STATES];
+        for r in &raw[..n] {
+            let c = match r.input {
+                SlavedInput::Alpha => &mut c_alpha,
+                SlavedInput::PitchRate => &mut c_q,
+            };
+            c[first + r.index] = 1.0 / r.rate;
         }
-        Self { list, n }
+        Self { c_alpha, c_q, n }
     }
 
     /// Whether there are slaved states.
@@ -997,22 +1008,18 @@ impl Slaving {
     }
 
     /// Offsets `-u / a_i` for inputs `alpha` and `q` (or, given their rates, the rates of the
-    /// offsets).
+    /// offsets); zero (`-0.0`) on the states that are not slaved.
     #[inline]
     pub(crate) fn fill<const N: usize>(&self, alpha: f64, q: f64, s: &mut [f64; N]) {
-        for &(i, input, inv) in &self.list[..self.n] {
-            let u = match input {
-                SlavedInput::Alpha => alpha,
-                SlavedInput::PitchRate => q,
-            };
-            s[i] = -u * inv;
+        for i in 0..N {
+            s[i] = -(alpha * self.c_alpha[i] + q * self.c_q[i]);
         }
     }
 
-    /// `y = z + s` on the slaved states.
+    /// `y = z + s` (unchanged where `s` is zero).
     #[inline]
     pub(crate) fn add<const N: usize>(&self, s: &[f64; N], y: &mut [f64; N]) {
-        for &(i, _, _) in &self.list[..self.n] {
+        for i in 0..N {
             y[i] += s[i];
         }
     }
@@ -1105,7 +1112,7 @@ impl<A: AeroModel> Hybrid<MAX_STATES> for Aeroelastic<'_, A> {
     }
 
     fn has_slaved(&self) -> bool {
-        self.slaved.n > 0
+        self.slaved.any()
     }
 
     #[inline]
