@@ -70,39 +70,28 @@ fn pitching_json_has_the_documented_keys() {
 /// with, so it is reported as not converged with a `null` difference (exit 0), not refused.
 #[test]
 fn pitching_one_cycle_reports_a_null_difference() {
-    let out = run(&[
-        "pitching",
-        "--mach",
-        "0.3",
-        "--k",
-        "0.1",
-        "--mean",
-        "12",
-        "--amplitude",
-        "10",
-        "--cycles",
-        "1",
-        "--json",
-    ]);
-    let v = json(&out);
+    let cycles = |n: &str| {
+        let args = [
+            "--mach",
+            "0.3",
+            "--k",
+            "0.1",
+            "--mean",
+            "12",
+            "--amplitude",
+            "10",
+        ];
+        let mut all = vec!["pitching"];
+        all.extend(args);
+        all.extend(["--cycles", n, "--json"]);
+        json(&run(&all))
+    };
+    let v = cycles("1");
     assert_eq!(v["cycles"].as_u64(), Some(1));
     assert_eq!(v["converged"].as_bool(), Some(false));
     assert!(v["cycle_difference"].is_null(), "{v}");
     assert!(v["cl_max"].as_f64().is_some_and(f64::is_finite), "{v}");
-    let two = json(&run(&[
-        "pitching",
-        "--mach",
-        "0.3",
-        "--k",
-        "0.1",
-        "--mean",
-        "12",
-        "--amplitude",
-        "10",
-        "--cycles",
-        "2",
-        "--json",
-    ]));
+    let two = cycles("2");
     assert!(
         two["cycle_difference"].as_f64().is_some_and(|d| d > 0.0),
         "{two}"
