@@ -579,7 +579,7 @@ impl<A: AeroModel> Prescribed<'_, A> {
         let (s, c) = self.clock.sin_cos(t);
         let (_, inp, qd) = self.kin.at_phase(s, c);
         // Replace the older entry. The entries are separate cells: copying the whole memo in
-        // and out of one cell stalled on store forwarding (a sixth of the run, perf).
+        // and out of one cell stalled on store forwarding (8 % of a pitching run).
         let k = m.older.get();
         m.t[k].set(t);
         m.v[k].set((inp, qd));

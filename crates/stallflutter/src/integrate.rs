@@ -973,7 +973,7 @@ pub struct Aeroelastic<'a, A: AeroModel> {
 ///
 /// Whole-array loops (not a list of indices): the arrays they write are read as pairs by the
 /// vectorised loops that follow, and a pair of 8-byte stores under a 16-byte load defeats the
-/// CPU's store forwarding (measured: a third of the stage evaluation's time, docs/performance.md).
+/// CPU's store forwarding (measured: 4 % of a pitching run, docs/performance.md).
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Slaving {
     c_alpha: [f64; MAX_STATES],
