@@ -751,7 +751,9 @@ pub fn run_pitching<A: AeroModel>(
     let mut cur: Vec<CycleSample> = Vec::with_capacity(nsteps + 1);
     let mut first: Option<CycleSample> = None;
     let mut cycles = 0;
-    let mut diff = f64::INFINITY;
+    // `None` until two cycles have been compared.
+    let mut diff: Option<f64> = None;
+    let agrees = |d: Option<f64>| d.is_some_and(|d| d < opt.tolerance);
     let n = aero.n_states();
     let eps = 1e-9 * h.min(period / nint as f64);
     loop {
@@ -812,18 +814,19 @@ pub fn run_pitching<A: AeroModel>(
         }
         cycles += 1;
         if sampled && !prev.is_empty() {
-            diff = prev
-                .iter()
-                .zip(&cur)
-                .map(|(a, b)| {
-                    (a.cn - b.cn)
-                        .abs()
-                        .max((a.cm - b.cm).abs())
-                        .max((a.cl - b.cl).abs())
-                })
-                .fold(0.0, f64::max);
+            diff = Some(
+                prev.iter()
+                    .zip(&cur)
+                    .map(|(a, b)| {
+                        (a.cn - b.cn)
+                            .abs()
+                            .max((a.cm - b.cm).abs())
+                            .max((a.cl - b.cl).abs())
+                    })
+                    .fold(0.0, f64::max),
+            );
         }
-        if (cycles >= min_cycles && diff < opt.tolerance) || cycles >= max_cycles {
+        if (cycles >= min_cycles && agrees(diff)) || cycles >= max_cycles {
             break;
         }
         if sampled {
@@ -855,8 +858,8 @@ pub fn run_pitching<A: AeroModel>(
         steps_per_cycle: nsteps,
         integration_steps_per_cycle: nint,
         cycles,
-        converged: diff < opt.tolerance,
-        cycle_difference: diff.is_finite().then_some(diff),
+        converged: agrees(diff),
+        cycle_difference: diff,
         summary,
         samples: cur,
         work: st.stats,
