@@ -511,18 +511,19 @@ impl Default for Memo {
 }
 
 /// `sin phi`, `cos phi` of the motion at successive stage times by rotation instead of by
-/// `sin_cos`: a regular step's stages sit at `t0 + h/2` and `t0 + h`, so from the last time asked
-/// for the next one is usually `h/2` (or `h`) later, and `sin(phi + d)`, `cos(phi + d)` follow
-/// from the angle-addition formulas with `sin(omega d)`, `cos(omega d)` computed once. A libm
+/// `sin_cos`: a regular step's stages sit at `t0 + h/2` and `t0 + h` (the motion memo serves the
+/// repeated ones), so the next time asked for is usually `h/2` after the last, and
+/// `sin(phi + d)`, `cos(phi + d)` follow from the angle-addition formulas with `sin(omega d)`,
+/// `cos(omega d)` for `d = h/2` computed once. A libm
 /// `sin_cos` of a phase of hundreds of radians cost about a sixth of a pitching run (measured,
 /// docs/performance.md). Any other time, and every [`PhaseClock::REANCHOR`]-th rotation, is
-/// computed directly: each rotation takes the offset as exactly `h/2` (or `h`) where the stage
+/// computed directly: each rotation takes the offset as exactly `h/2` where the stage
 /// time carries the rounding of `t` (an ulp, 3.6e-15 s at 20 s), so the phase stays within a few
 /// 1e-12 rad of the direct evaluation (whose own argument rounding is ~1e-13 rad there).
 struct PhaseClock {
     omega: f64,
-    /// `(d, sin(omega d), cos(omega d))` for `d = h/2` and `d = h`.
-    rot: [(f64, f64, f64); 2],
+    /// `(d, sin(omega d), cos(omega d))` for `d = h/2`.
+    rot: (f64, f64, f64),
     /// The last time evaluated, its `sin phi`, `cos phi` and the rotations since a direct one.
     last: std::cell::Cell<(f64, f64, f64, u32)>,
 }
@@ -533,13 +534,11 @@ impl PhaseClock {
 
     fn new(kin: &Kinematics, step: f64) -> Self {
         let omega = kin.omega();
-        let rot = [0.5 * step, step].map(|d| {
-            let (s, c) = (omega * d).sin_cos();
-            (d, s, c)
-        });
+        let d = 0.5 * step;
+        let (sd, cd) = (omega * d).sin_cos();
         Self {
             omega,
-            rot,
+            rot: (d, sd, cd),
             last: std::cell::Cell::new((f64::NAN, 0.0, 0.0, 0)),
         }
     }
@@ -551,14 +550,11 @@ impl PhaseClock {
         let d = t - t_a;
         // Two stage times a regular offset apart differ from it by the rounding of `t` only.
         let tol = 8.0 * f64::EPSILON * t.abs().max(1e-300);
-        if n < Self::REANCHOR {
-            for &(step, sd, cd) in &self.rot {
-                if (d - step).abs() <= tol {
-                    let (s, c) = (s_a * cd + c_a * sd, c_a * cd - s_a * sd);
-                    self.last.set((t, s, c, n + 1));
-                    return (s, c);
-                }
-            }
+        let (step, sd, cd) = self.rot;
+        if n < Self::REANCHOR && (d - step).abs() <= tol {
+            let (s, c) = (s_a * cd + c_a * sd, c_a * cd - s_a * sd);
+            self.last.set((t, s, c, n + 1));
+            return (s, c);
         }
         let (s, c) = (self.omega * t - 0.5 * PI).sin_cos();
         self.last.set((t, s, c, 0));
